@@ -1,0 +1,39 @@
+# gearsheet: `make` sets up and writes the default gear into out/; `make test` runs every check.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed-stamp
+GEARSHEET := $(BIN)/gearsheet
+
+# The thesis's Figure 4-1: 12 teeth, diametral pitch 4, pressure angle 14.5 deg, 0.5 in shaft.
+DEFAULT_GEAR := --teeth 12 --diametral-pitch 4 --pressure-angle 14.5 --shaft 0.5
+
+.PHONY: all setup system gear test lint bench clean
+
+all: setup gear
+
+$(STAMP): pyproject.toml requirements.lock
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --disable-pip-version-check -c requirements.lock -e '.[dev]'
+	@touch $(STAMP)
+
+system:
+	@./.ci/install-system-packages
+
+setup: $(STAMP) system
+
+gear: setup
+	$(GEARSHEET) gear $(DEFAULT_GEAR) -o out/gear.plt -o out/gear.svg -o out/gear.dxf -o out/gear.png
+
+lint: $(STAMP)
+	$(BIN)/ruff check generator tests bench
+	$(BIN)/mypy
+
+test: setup lint
+	$(BIN)/python -m pytest -n 2 -q
+
+bench: setup
+	$(BIN)/python bench/run.py
+
+clean:
+	rm -rf out/*.plt out/*.svg out/*.dxf out/*.png out/*.xlsx out/*.gif out/*.pdf
