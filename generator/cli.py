@@ -44,9 +44,14 @@ def _add_gear_options(p: argparse.ArgumentParser, pair: bool = False) -> None:
     else:
         p.add_argument("--teeth", required=True, metavar="N", help="number of teeth")
     pitch = p.add_mutually_exclusive_group(required=True)
-    pitch.add_argument("--diametral-pitch", metavar="P", help="teeth per inch of pitch diameter")
-    pitch.add_argument("--module", metavar="M", help="module in mm (P = 25.4 / M)")
-    p.add_argument("--pressure-angle", default="14.5", metavar="DEG", help="degrees (14.5)")
+    # A pair takes one value for both gears; a second, different one is refused by name, since
+    # gears of different pitch or pressure angle cannot mesh.
+    many = {"nargs": "+"} if pair else {}
+    pitch.add_argument("--diametral-pitch", metavar="P", help="teeth per inch of pitch diameter",
+                       **many)
+    pitch.add_argument("--module", metavar="M", help="module in mm (P = 25.4 / M)", **many)
+    p.add_argument("--pressure-angle", default="14.5", metavar="DEG", help="degrees (14.5)",
+                   **many)
     if pair:
         p.add_argument("--shaft", nargs="+", metavar="D", help="shaft diameters D1 [D2]")
     else:
@@ -72,6 +77,26 @@ def build_parser() -> argparse.ArgumentParser:
     _add_gear_options(gear)
     gear.add_argument("--max-teeth", metavar="NMAX",
                       help="workbook only: tooth columns to generate (30, the thesis's limit)")
+    pair = sub.add_parser("pair", help="two meshing gears: cut files, pictures, the mesh proof")
+    _add_gear_options(pair, pair=True)
+    pair.add_argument("--plate", action="store_true",
+                      help="add a mounting plate with two holes at the centre distance")
+    pair.add_argument("--json", action="store_true", help="print the report as one JSON object")
+    pair.add_argument("--force", action="store_true",
+                      help="write the files even when the gears would bind")
+    pair.add_argument("--max-teeth", metavar="NMAX", help="workbook only, as for gear")
+    ev = sub.add_parser("eval", help="recalculate a saved workbook, check it, cut from it")
+    ev.add_argument("workbook", metavar="WORKBOOK.xlsx")
+    ev.add_argument("-o", "--output", action="append", default=[], metavar="PATH",
+                    help="cut file or picture to write from the evaluated cells")
+    ev.add_argument("--engine", choices=("columns", "model"), default="columns",
+                    help="columns: each distinct formula parsed once, whole columns at once "
+                    "(default); model: formulas' ExcelModel, cell by cell (slow baseline)")
+    ev.add_argument("--force", action="store_true", help="write cut files even if checks fail")
+    ev.add_argument("--hpgl-arcs", action="store_true", help="as for gear")
+    ev.add_argument("--speed", metavar="CM_S", help="as for gear")
+    ev.add_argument("--bed", metavar="WxH", help="as for gear")
+    ev.add_argument("--quiet", action="store_true", help="no progress or per-column report")
     return parser
 
 
@@ -148,10 +173,43 @@ def cmd_gear(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_pair(args: argparse.Namespace) -> int:
+    shafts = list(args.shaft or ["0"])
+    if len(shafts) > 2:
+        raise GearsheetError("--shaft", " ".join(shafts), "one or two diameters: D1 [D2]")
+    if len(shafts) == 1:
+        shafts.append(shafts[0])
+    for option, attr in (("--diametral-pitch", "diametral_pitch"), ("--module", "module"),
+                         ("--pressure-angle", "pressure_angle")):
+        values = getattr(args, attr)
+        if not isinstance(values, list):
+            continue
+        if len(values) > 2:
+            raise GearsheetError(option, " ".join(values), "one value, shared by both gears")
+        nums = [number(option, v) for v in values]
+        if len(nums) == 2 and nums[0] != nums[1]:
+            raise GearsheetError(option, " ".join(values), "one value shared by both gears",
+                                 reason="gears of different pitch or pressure angle cannot mesh")
+        setattr(args, attr, values[0])
+    gears = []
+    for i in (0, 1):
+        names = dict(CLI_NAMES, teeth=f"--teeth N{i + 1}", shaft=f"--shaft D{i + 1}")
+        gears.append(params_from_args(args, args.teeth[i], shafts[i], names))
+    from .pair_report import run_pair
+
+    return run_pair(gears[0], gears[1], args)
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    from .evaluate import run_eval
+
+    return run_eval(args)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    handlers = {"gear": cmd_gear}
+    handlers = {"gear": cmd_gear, "pair": cmd_pair, "eval": cmd_eval}
     try:
         return handlers[args.command](args)
     except GearsheetError as err:
