@@ -10,7 +10,7 @@ import argparse
 import math
 import sys
 from collections.abc import Sequence
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from .errors import GearsheetError
 from .params import CLI_NAMES, DEFAULT_TOLERANCE, GearParams
@@ -46,7 +46,7 @@ def _add_gear_options(p: argparse.ArgumentParser, pair: bool = False) -> None:
     pitch = p.add_mutually_exclusive_group(required=True)
     # A pair takes one value for both gears; a second, different one is refused by name, since
     # gears of different pitch or pressure angle cannot mesh.
-    many = {"nargs": "+"} if pair else {}
+    many: dict[str, Any] = {"nargs": "+"} if pair else {}
     pitch.add_argument("--diametral-pitch", metavar="P", help="teeth per inch of pitch diameter",
                        **many)
     pitch.add_argument("--module", metavar="M", help="module in mm (P = 25.4 / M)", **many)

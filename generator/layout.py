@@ -1,0 +1,254 @@
+"""The workbook layout of ``template/gear_layout.toml``: where every cell is and what it holds.
+
+The workbook writer renders it, the evaluator reads a saved workbook through it, and the tests
+use it to map columns to the numpy model, so the layout exists once, as data.
+"""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from dataclasses import dataclass, field
+from functools import cache
+from typing import Any
+
+from .plotter import TEMPLATE_DIR
+
+_PLACEHOLDER = re.compile(r"\{([a-z]+:)?([A-Za-z_0-9]+)\}")
+_ADDRESS = re.compile(r"\$?([A-Z]+)\$?(\d+)")
+
+
+def col_letter(col: int) -> str:
+    """1 -> A, 27 -> AA."""
+    s = ""
+    while col:
+        col, rem = divmod(col - 1, 26)
+        s = chr(65 + rem) + s
+    return s
+
+
+def col_index(letters: str) -> int:
+    col = 0
+    for ch in letters:
+        col = col * 26 + ord(ch) - 64
+    return col
+
+
+def split_addr(addr: str) -> tuple[int, int]:
+    """'$AB$12' or 'AB12' -> (28, 12)."""
+    m = _ADDRESS.fullmatch(addr)
+    if not m:
+        raise ValueError(f"not a cell address: {addr!r}")
+    return col_index(m.group(1)), int(m.group(2))
+
+
+def abs_addr(addr: str) -> str:
+    col, row = split_addr(addr)
+    return f"${col_letter(col)}${row}"
+
+
+def rel_addr(col: int, row: int) -> str:
+    return f"{col_letter(col)}{row}"
+
+
+@dataclass(frozen=True)
+class Input:
+    key: str
+    cell: str
+    label: str
+    symbol: str
+    unit: str
+    kind: str
+    prompt: str
+    min: float | None = None
+    max: float | None = None
+
+    @property
+    def label_cell(self) -> str:
+        col, row = split_addr(self.cell)
+        return rel_addr(col - 2, row)
+
+
+@dataclass(frozen=True)
+class Derived:
+    key: str
+    row: int
+    label: str
+    symbol: str
+    formula: str
+    note: str
+    section: str = ""
+
+    @property
+    def cell(self) -> str:
+        return f"C{self.row}"
+
+
+@dataclass(frozen=True)
+class Column:
+    """One column of the calculated block.  ``first`` are formulas for its first rows where they
+    differ from ``formula``; ``constant`` is a value pattern for index columns."""
+
+    key: str
+    header: str
+    formula: str = ""
+    first: tuple[str, ...] = ()
+    constant: str = ""
+    length: int | None = None
+
+
+@dataclass(frozen=True)
+class Layout:
+    sheet: str
+    chart_sheet: str
+    rows: int
+    title_row: int
+    tooth_row: int
+    header_row: int
+    first_data_row: int
+    nmax_default: int
+    inputs: tuple[Input, ...]
+    derived: tuple[Derived, ...]
+    columns: tuple[Column, ...]
+    tooth_columns: tuple[Column, ...]
+    outline_columns: tuple[Column, ...]
+    status: dict[str, str]
+    frame: dict[str, Any]
+    names: dict[str, str] = field(default_factory=dict)
+
+    def cell_of(self, key: str) -> str:
+        """A1 address (no $) of an input or derived value."""
+        return self.names[key]
+
+    def sheet_for(self, nmax: int) -> SheetPlan:
+        return SheetPlan(self, nmax)
+
+
+class SheetPlan:
+    """Column letters and row ranges of the calculated block for one Nmax."""
+
+    def __init__(self, layout: Layout, nmax: int) -> None:
+        self.layout = layout
+        self.nmax = nmax
+        self.col: dict[str, int] = {}  # key -> 1-based column index
+        c = 1
+        for column in layout.columns:
+            self.col[column.key] = c
+            c += 1
+        self.first_tooth_col = c
+        for n in range(nmax):
+            for tc in layout.tooth_columns:
+                self.col[f"{tc.key}{n}"] = c
+                c += 1
+        for oc in layout.outline_columns:
+            self.col[oc.key] = c
+            c += 1
+        self.last_col = c - 1
+        self.r0 = layout.first_data_row
+
+    def length(self, column: Column) -> int:
+        if column in self.layout.outline_columns:
+            return self.outline_length
+        return column.length or self.layout.rows
+
+    @property
+    def outline_length(self) -> int:
+        return self.nmax * 3 * self.layout.rows
+
+    def letter(self, key: str) -> str:
+        return col_letter(self.col[key])
+
+    def column_range(self, key: str, length: int | None = None) -> str:
+        n = self.layout.rows if length is None else length
+        letter = self.letter(key)
+        return f"${letter}${self.r0}:${letter}${self.r0 + n - 1}"
+
+    def teeth_range(self) -> str:
+        a = col_letter(self.first_tooth_col)
+        b = col_letter(self.first_tooth_col + 6 * self.nmax - 1)
+        return f"${a}${self.r0}:${b}${self.r0 + self.layout.rows - 1}"
+
+    def template(self, pattern: str, own_col: int | None = None) -> str:
+        """The pattern as a str.format template in ``r`` (this row) and ``q`` (previous row)."""
+        lay = self.layout
+
+        def sub(m: re.Match[str]) -> str:
+            kind, name = m.group(1), m.group(2)
+            if kind == "col:":
+                return f"${self.letter(name)}{{r}}"
+            if kind == "prev:":
+                return f"${self.letter(name)}{{q}}"
+            if name == "tooth":
+                assert own_col is not None
+                return f"{col_letter(own_col)}${lay.tooth_row}"
+            if name == "teeth":
+                return self.teeth_range()
+            if name == "rows":
+                return str(lay.rows)
+            if name == "nmax":
+                return str(self.nmax)
+            return abs_addr(lay.names[name])
+
+        escaped: str = pattern.replace("{", "{{").replace("}", "}}")
+        # undo the escaping on placeholders, then substitute them
+        escaped = re.sub(r"\{\{([a-z]+:)?([A-Za-z_0-9]+)\}\}", r"{\1\2}", escaped)
+        return _PLACEHOLDER.sub(sub, escaped)
+
+
+def render_scalar(layout: Layout, pattern: str) -> str:
+    """A formula for a single cell (derived values), placeholders are named cells only."""
+
+    def sub(m: re.Match[str]) -> str:
+        name = m.group(2)
+        if name == "rows":
+            return str(layout.rows)
+        return abs_addr(layout.names[name])
+
+    return _PLACEHOLDER.sub(sub, pattern)
+
+
+def _columns(raw: list[dict[str, Any]]) -> tuple[Column, ...]:
+    return tuple(
+        Column(
+            key=c["key"],
+            header=c["header"],
+            formula=c.get("formula", ""),
+            first=tuple(c.get("first", ())),
+            constant=c.get("constant", ""),
+            length=c.get("length"),
+        )
+        for c in raw
+    )
+
+
+@cache
+def load_layout() -> Layout:
+    with open(TEMPLATE_DIR / "gear_layout.toml", "rb") as f:
+        data = tomllib.load(f)
+    sheet = data["sheet"]
+    inputs = tuple(Input(**i) for i in data["inputs"])
+    section = ""
+    derived = []
+    for d in data["derived"]:
+        section = d.get("section", section)
+        derived.append(Derived(**{**d, "section": section}))
+    names = {i.key: i.cell for i in inputs}
+    names.update({d.key: d.cell for d in derived})
+    return Layout(
+        sheet=sheet["name"],
+        chart_sheet=sheet["chart_sheet"],
+        rows=sheet["rows"],
+        title_row=sheet["title_row"],
+        tooth_row=sheet["tooth_row"],
+        header_row=sheet["header_row"],
+        first_data_row=sheet["first_data_row"],
+        nmax_default=sheet["nmax_default"],
+        inputs=inputs,
+        derived=tuple(derived),
+        columns=_columns(data["columns"]),
+        tooth_columns=_columns(data["tooth_columns"]),
+        outline_columns=_columns(data["outline_columns"]),
+        status=data["status"],
+        frame=data["frame"],
+        names=names,
+    )

@@ -1,0 +1,370 @@
+"""The thesis's workbook as live formulas (Section 3.2, Figures 3-1 and 3-2), errata corrected.
+
+Sheet ``Gear``: the inputs where Figure 3-1 has them, the derived values, and the "Huge Reams of
+Calculated Numbers": one column per thesis column and six per tooth for n = 0 ... Nmax-1, all
+formulas of the inputs (no number computed here is baked in, except the row and tooth indices).
+Sheet ``Chart``: an XY scatter of the gear.  Sheet ``Outline``: the chart's data, the teeth
+assembled in cutting order, so one series draws any number of teeth (Excel allows 255 series;
+one per curve per tooth, the thesis's way, stops at 42 teeth).
+
+Written with openpyxl's write-only mode (rows streamed in order) and then re-packed with fixed
+zip timestamps and document dates, so the same gear always gives the same bytes.
+"""
+
+from __future__ import annotations
+
+import io
+import re
+import zipfile
+from collections.abc import Iterator
+from typing import Any, BinaryIO
+
+from openpyxl import Workbook
+from openpyxl.cell import WriteOnlyCell
+from openpyxl.chart import Reference, ScatterChart, Series
+from openpyxl.chart.layout import Layout as ChartLayout
+from openpyxl.chart.layout import ManualLayout
+from openpyxl.chart.shapes import GraphicalProperties
+from openpyxl.drawing.line import LineProperties
+from openpyxl.formatting.rule import FormulaRule
+from openpyxl.styles import Alignment, Border, Font, PatternFill, Protection, Side
+from openpyxl.worksheet.datavalidation import DataValidation
+
+from .errors import GearsheetError
+from .geometry import build
+from .layout import (
+    Column,
+    Layout,
+    SheetPlan,
+    abs_addr,
+    col_letter,
+    load_layout,
+    rel_addr,
+    render_scalar,
+    split_addr,
+)
+from .params import TEETH_MAX, GearParams
+
+OUTLINE_SHEET = "Outline"
+_FIXED_DATE = "2002-05-10T00:00:00Z"  # the thesis's date: no generation timestamp in the file
+_ZIP_DATE = (2002, 5, 10, 0, 0, 0)
+
+_INPUT_FILL = PatternFill("solid", fgColor="FFF2CC")
+_INPUT_BORDER = Border(*(Side(style="medium", color="BF9000"),) * 4)
+_BOLD = Font(bold=True)
+_TITLE = Font(bold=True, size=12)
+
+
+def check_max_teeth(params: GearParams, max_teeth: float | None) -> int:
+    """Tooth column sets to generate: 30 (the thesis's limit), or the gear's own count if it is
+    larger; a given --max-teeth must hold the gear."""
+    n = int(params.teeth)
+    layout = load_layout()
+    if max_teeth is None:
+        return max(layout.nmax_default, n)
+    if max_teeth != int(max_teeth) or not n <= max_teeth <= TEETH_MAX:
+        raise GearsheetError(
+            "--max-teeth", max_teeth, f"a whole number from {n} (the gear's teeth) to {TEETH_MAX}"
+        )
+    return int(max_teeth)
+
+
+def regenerate_command(nmax_hint: str = "the new N") -> str:
+    return f"gearsheet gear --teeth N --diametral-pitch P --max-teeth N -o gear.xlsx ({nmax_hint})"
+
+
+def _cell(ws: Any, value: Any, **style: Any) -> WriteOnlyCell:
+    c = WriteOnlyCell(ws, value=value)
+    for k, v in style.items():
+        setattr(c, k, v)
+    return c
+
+
+def _top_rows(ws: Any, lay: Layout, plan: SheetPlan, params: GearParams
+              ) -> dict[int, dict[int, Any]]:
+    """Cells above the calculated block, as {row: {column: cell}}."""
+    cells: dict[int, dict[int, Any]] = {}
+
+    def put(addr: str, value: Any, **style: Any) -> None:
+        col, row = split_addr(addr)
+        cells.setdefault(row, {})[col] = _cell(ws, value, **style)
+
+    put("A1", "Inputs", font=_TITLE)
+    put("E1", "More Inputs", font=_TITLE)
+    values = {
+        "phi_deg": params.pressure_angle,
+        "P": params.diametral_pitch,
+        "N": int(params.teeth),
+        "s": params.shaft,
+        "b_in": params.backlash,
+        "K": params.kerf,
+    }
+    for inp in lay.inputs:
+        col, row = split_addr(inp.cell)
+        put(rel_addr(col - 2, row), inp.label, font=_BOLD)
+        put(rel_addr(col - 1, row), inp.symbol)
+        put(inp.cell, values[inp.key], fill=_INPUT_FILL, border=_INPUT_BORDER,
+            protection=Protection(locked=False), font=_BOLD)
+        put(rel_addr(col + 1, row), inp.unit)
+    st = lay.status
+    put(st["nmax_label_cell"], "Tooth Columns (Nmax)", font=_BOLD)
+    put(st["nmax_cell"], plan.nmax)
+    put(rel_addr(split_addr(st["nmax_cell"])[0] + 1, split_addr(st["nmax_cell"])[1]),
+        "set when the file was generated")
+    put(st["command_cell"], "More teeth: gearsheet gear --teeth N ... --max-teeth N -o gear.xlsx")
+    put(st["label_cell"], "Status", font=_BOLD)
+    put(st["cell"], status_formula(lay, plan.nmax), font=_BOLD)
+    for d in lay.derived:
+        if d.section and (d is lay.derived[0] or d.section != _previous_section(lay, d)):
+            put(f"A{d.row - 1}", d.section, font=_TITLE)
+        put(f"A{d.row}", d.label)
+        put(f"B{d.row}", d.symbol)
+        put(d.cell, render_scalar(lay, d.formula), number_format="0.000000000")
+        put(f"D{d.row}", d.note)
+    fr = lay.frame
+    put(fr["label_cell"], "Chart frame (invisible series, equal axes)")
+    for addr, f in zip(fr["x_cells"] + fr["y_cells"], fr["x_formulas"] + fr["y_formulas"],
+                       strict=True):
+        put(addr, render_scalar(lay, f))
+    put(f"A{lay.title_row}", "Huge Reams of Calculated Numbers", font=_TITLE)
+    tooth_row = cells.setdefault(lay.tooth_row, {})
+    tooth_row[plan.first_tooth_col - 1] = _cell(ws, "tooth n:", font=_BOLD)
+    for n in range(plan.nmax):
+        tooth_row[plan.first_tooth_col + 6 * n] = _cell(ws, n, font=_BOLD)
+        for k in range(1, 6):
+            tooth_row[plan.first_tooth_col + 6 * n + k] = _cell(ws, n)
+    return cells
+
+
+def _previous_section(lay: Layout, d: Any) -> str:
+    i = lay.derived.index(d)
+    return lay.derived[i - 1].section if i else ""
+
+
+def status_formula(lay: Layout, nmax: int) -> str:
+    """A visible message: OK, or what is wrong and how to fix it (the checks of geometry.build)."""
+    c = {k: abs_addr(lay.cell_of(k)) for k in ("N", "P", "phi_deg", "s", "D_R", "tip_land",
+                                            "valley_angle", "b_in", "K")}
+    regen = (
+        f'"Only {nmax} tooth columns in this file: regenerate it with: gearsheet gear --teeth "'
+        f'&{c["N"]}&" --diametral-pitch "&{c["P"]}&" --pressure-angle "&{c["phi_deg"]}'
+        f'&" --shaft "&{c["s"]}&" --max-teeth "&{c["N"]}&" -o gear.xlsx"'
+    )
+    return (
+        f'=IF({c["N"]}>{nmax},{regen},'
+        f'IF({c["N"]}<>INT({c["N"]}),"Number of Teeth must be a whole number",'
+        f'IF({c["N"]}<3,"Number of Teeth must be 3 or more",'
+        f'IF({c["tip_land"]}<=0,"Pointed teeth: use more teeth, a smaller pressure angle or '
+        f'less backlash",'
+        f'IF({c["valley_angle"]}<=0,"The valley between teeth is closed: reduce the kerf",'
+        f'IF({c["s"]}>={c["D_R"]},"The shaft does not fit inside the root circle",'
+        f'"OK"))))))'
+    )
+
+
+def _data_cells(lay: Layout, plan: SheetPlan) -> Iterator[list[Any]]:
+    """The header row and the rows of the calculated block on the Gear sheet."""
+    tooth_n = {}
+    templates: list[tuple[int, Column, str, list[str], int]] = []
+    for column in lay.columns:
+        c = plan.col[column.key]
+        templates.append((c, column, plan.template(column.formula, c) if column.formula else "",
+                          [plan.template(f, c) for f in column.first], plan.length(column)))
+    for n in range(plan.nmax):
+        for tc in lay.tooth_columns:
+            c = plan.col[f"{tc.key}{n}"]
+            tooth_n[c] = n
+            templates.append((c, tc, plan.template(tc.formula, c), [], lay.rows))
+    width = plan.first_tooth_col - 1 + 6 * plan.nmax
+    header: list[Any] = [None] * width
+    for c, column, *_ in templates:
+        header[c - 1] = column.header.format(n=tooth_n.get(c, ""))
+    yield header
+    height = max(t[4] for t in templates)
+    for i in range(height):
+        r = plan.r0 + i
+        row: list[Any] = [None] * width
+        for c, column, tmpl, first, length in templates:
+            if i >= length:
+                continue
+            if column.constant:
+                row[c - 1] = int(column.constant.format(i=i))
+            elif i < len(first):
+                row[c - 1] = first[i].format(r=r, q=r - 1)
+            else:
+                row[c - 1] = tmpl.format(r=r, q=r - 1)
+        yield row
+
+
+def _outline_rows(lay: Layout, plan: SheetPlan) -> Iterator[list[Any]]:
+    cols = lay.outline_columns
+    tmpl = {oc.key: _outline_template(lay, plan, oc.formula) for oc in cols if oc.formula}
+    yield [oc.header for oc in cols]
+    per_tooth = 3 * lay.rows
+    for i in range(plan.outline_length):
+        r = 2 + i
+        n, j = divmod(i, per_tooth)
+        row: list[Any] = []
+        for oc in cols:
+            if oc.constant:
+                row.append(int(oc.constant.format(n=n, j=j)))
+            else:
+                row.append(tmpl[oc.key].format(r=r, q=r - 1))
+        yield row
+
+
+def _outline_template(lay: Layout, plan: SheetPlan, pattern: str) -> str:
+    """Outline formulas live on their own sheet: named cells and the tooth block are the Gear
+    sheet's, {col:...} are this sheet's columns A, B, C, D."""
+    local = {oc.key: i + 1 for i, oc in enumerate(lay.outline_columns)}
+    sheet = f"'{lay.sheet}'!"
+
+    def sub(m: re.Match[str]) -> str:
+        kind, name = m.group(1), m.group(2)
+        if kind == "col:":
+            return f"${col_letter(local[name])}{{r}}"
+        if name == "teeth":
+            return sheet + plan.teeth_range()
+        if name == "rows":
+            return str(lay.rows)
+        return sheet + abs_addr(lay.cell_of(name))
+
+    return re.sub(r"\{([a-z]+:)?([A-Za-z_0-9]+)\}", sub, pattern)
+
+
+def _validations(ws: Any, lay: Layout, nmax: int) -> None:
+    by_key = {i.key: i for i in lay.inputs}
+    root = abs_addr(lay.cell_of("D_R"))
+    rules = {
+        "phi_deg": ("decimal", "between", "10", "35",
+                    "Pressure Angle must be between 10 and 35 degrees."),
+        "P": ("decimal", "greaterThan", "0", None, "Diametral Pitch must be a positive number."),
+        "N": ("whole", "between", "3", str(nmax),
+              f"Number of Teeth must be a whole number from 3 to {nmax} in this file. For more "
+              f"teeth regenerate it: gearsheet gear --teeth N ... --max-teeth N -o gear.xlsx"),
+        "s": ("decimal", "between", "0", root,
+              "Shaft Diameter must be 0 (no hole) or more, and less than the Root Diameter."),
+        "b_in": ("decimal", "greaterThanOrEqual", "0", None,
+                 "Backlash must be 0 or more inches (leave it empty for Eq. 3-8)."),
+        "K": ("decimal", "greaterThanOrEqual", "0", None, "Kerf must be 0 or more inches."),
+    }
+    for key, (kind, op, f1, f2, error) in rules.items():
+        inp = by_key[key]
+        dv = DataValidation(type=kind, operator=op, formula1=f1, formula2=f2,
+                            allow_blank=(key == "b_in"), showErrorMessage=True,
+                            showInputMessage=True, errorStyle="stop",
+                            errorTitle=f"{inp.label}", error=error,
+                            promptTitle=f"{inp.label} {inp.symbol}", prompt=inp.prompt[:255])
+        dv.add(inp.cell)
+        ws.data_validations.append(dv)
+
+
+def _chart(lay: Layout, plan: SheetPlan, outline_ws: Any, gear_ws: Any) -> ScatterChart:
+    chart = ScatterChart(scatterStyle="line")
+    chart.style = 1
+    last = 1 + plan.outline_length
+    black = GraphicalProperties(ln=LineProperties(solidFill="000000", w=9525))
+    for ws, xcol, ycol, r1, r2, name in (
+        (outline_ws, 3, 4, 2, last, "gear"),
+        (gear_ws, plan.col["HX"], plan.col["HY"], plan.r0, plan.r0 + 360, "shaft hole"),
+    ):
+        xs = Reference(ws, min_col=xcol, min_row=r1, max_row=r2)
+        ys = Reference(ws, min_col=ycol, min_row=r1, max_row=r2)
+        s = Series(ys, xs, title=name)
+        s.marker.symbol = "none"
+        s.smooth = False
+        s.graphicalProperties = black
+        chart.series.append(s)
+    fr = lay.frame
+    (xc, xr0), (_, xr1) = split_addr(fr["x_cells"][0]), split_addr(fr["x_cells"][1])
+    (yc, yr0), (_, yr1) = split_addr(fr["y_cells"][0]), split_addr(fr["y_cells"][1])
+    frame = Series(Reference(gear_ws, min_col=yc, min_row=yr0, max_row=yr1),
+                   Reference(gear_ws, min_col=xc, min_row=xr0, max_row=xr1), title="frame")
+    frame.marker.symbol = "none"
+    frame.smooth = False
+    frame.graphicalProperties = GraphicalProperties(ln=LineProperties(noFill=True))
+    chart.series.append(frame)
+    chart.legend = None
+    # No chart title: LibreOffice shows a cell-linked title as "Chart Title"; the live title sits
+    # in the cell above the chart instead.
+    for axis, name in ((chart.x_axis, "x (in)"), (chart.y_axis, "y (in)")):
+        axis.delete = False
+        axis.title = name
+        axis.majorGridlines = None
+        axis.crosses = "min"
+    # Square chart and square inner plot area: with the frame series both axes see the same data
+    # range on the same length, so they scale alike and a round gear looks round.
+    chart.width = 15
+    chart.height = 15
+    chart.plot_area.layout = ChartLayout(manualLayout=ManualLayout(
+        layoutTarget="inner", xMode="edge", yMode="edge", x=0.13, y=0.1, w=0.8, h=0.8))
+    return chart
+
+
+def write_workbook(stream: BinaryIO, *, params: GearParams, max_teeth: int,
+                   pair_with: GearParams | None = None) -> None:
+    """Write the workbook for ``params`` with ``max_teeth`` tooth column sets to ``stream``."""
+    if pair_with is not None:
+        raise GearsheetError("-o", ".xlsx", "a single gear for now",
+                             reason="the Pair sheet is not written yet")
+    build(params)  # refuse a gear the CLI would refuse, before writing anything
+    lay = load_layout()
+    plan = lay.sheet_for(max_teeth)
+    wb = Workbook(write_only=True)
+    ws = wb.create_sheet(lay.sheet)
+    chart_ws = wb.create_sheet(lay.chart_sheet)
+    outline_ws = wb.create_sheet(OUTLINE_SHEET)
+    for c, width in ((1, 26), (2, 10), (3, 16), (4, 44), (5, 22), (6, 8), (7, 12), (8, 36)):
+        ws.column_dimensions[col_letter(c)].width = width
+    ws.freeze_panes = f"B{lay.first_data_row}"
+    ws.protection.sheet = True
+    outline_ws.protection.sheet = True
+    chart_ws.protection.sheet = True
+    _validations(ws, lay, max_teeth)
+    status = lay.status["cell"]
+    ws.conditional_formatting.add(
+        status,
+        FormulaRule(formula=[f'{status}<>"OK"'], fill=PatternFill("solid", fgColor="F4CCCC"),
+                    font=Font(bold=True, color="9C0006")))
+
+    top = _top_rows(ws, lay, plan, params)
+    for r in range(1, lay.header_row):
+        cells = top.get(r, {})
+        if not cells:
+            ws.append([])
+            continue
+        row: list[Any] = [None] * max(cells)
+        for c, cell in cells.items():
+            row[c - 1] = cell
+        ws.append(row)
+    rows = _data_cells(lay, plan)
+    header = next(rows)
+    ws.append([_cell(ws, h, font=_BOLD, alignment=Alignment(horizontal="center"))
+               if h is not None else None for h in header])
+    for row in rows:
+        ws.append(row)
+    for orow in _outline_rows(lay, plan):
+        outline_ws.append(orow)
+    chart_ws.append([_cell(chart_ws, f"='{lay.sheet}'!{abs_addr(lay.cell_of('title'))}",
+                           font=Font(bold=True, size=14))])
+    chart_ws.add_chart(_chart(lay, plan, outline_ws, ws), "A3")
+    raw = io.BytesIO()
+    wb.save(raw)
+    stream.write(_deterministic(raw.getvalue()))
+
+
+def _deterministic(data: bytes) -> bytes:
+    """Same zip, with fixed member timestamps and fixed document dates."""
+    out = io.BytesIO()
+    with zipfile.ZipFile(io.BytesIO(data)) as src, \
+            zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as dst:
+        for info in src.infolist():
+            body = src.read(info.filename)
+            if info.filename == "docProps/core.xml":
+                body = re.sub(rb"(<dcterms:(created|modified)[^>]*>)[^<]*(</dcterms:)",
+                              rb"\g<1>" + _FIXED_DATE.encode() + rb"\g<3>", body)
+            member = zipfile.ZipInfo(info.filename, date_time=_ZIP_DATE)
+            member.compress_type = zipfile.ZIP_DEFLATED
+            member.external_attr = 0o644 << 16
+            dst.writestr(member, body)
+    return out.getvalue()
