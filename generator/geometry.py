@@ -238,6 +238,34 @@ def smallest_teeth(params: GearParams) -> int:
     return TEETH_MAX + 1
 
 
+def largest_teeth(params: GearParams, backlash: float, n_min: int) -> int:
+    """Largest tooth count from ``n_min`` whose valley is open at the root circle, this pitch
+    and backlash, no kerf; ``n_min - 1`` if there is none.  Above about 33 degrees many teeth
+    close it: the flanks widen by 2 tan(phi) per unit depth and meet before the dedendum 1.25/P,
+    as on a rack.  The valley only narrows as N grows, so bisection finds the end."""
+
+    def open_at(n: int) -> bool:
+        return _build(params.with_teeth(n), backlash, 0.0).valley > 0
+
+    if open_at(TEETH_MAX):
+        return TEETH_MAX
+    if not open_at(n_min):
+        return n_min - 1
+    lo, hi = n_min, TEETH_MAX
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        lo, hi = (mid, hi) if open_at(mid) else (lo, mid)
+    return lo
+
+
+def teeth_allowed(params: GearParams, backlash: float, n_min: int) -> str:
+    n_max = largest_teeth(params, backlash, n_min)
+    where = f"at {params.pressure_angle:g} degrees"
+    if n_max < n_min:
+        return f"none {where} with this backlash"
+    return f"a whole number from {n_min} to {n_max} {where}"
+
+
 def backlash_limit(params: GearParams) -> float:
     """Backlash at which the tooth becomes pointed at the tip circle (tip land 0), this kerf.
 
@@ -262,19 +290,27 @@ def kerf_limit(params: GearParams, backlash: float) -> float:
 def build(params: GearParams) -> Gear:
     """Derive the gear, refusing parameters that give no valid outline.
 
-    Order of blame: the tooth count against the smallest valid count for the pressure angle,
-    then a given backlash against the pointed-tooth limit, then the kerf against the closed
+    Order of blame: the tooth count against the smallest valid count for the pressure angle
+    and against a valley that closes above the root circle (steep angles, many teeth), then a
+    given backlash against the pointed-tooth limit, then the kerf against the closed
     valley and the shaft hole, then the shaft against the root circle."""
     check_plain(params)
     n_min = smallest_teeth(params)
+    b = params.backlash_in
     if params.n < n_min:
         raise params.error(
             "teeth",
             params.n,
-            f"a whole number from {n_min} to {TEETH_MAX} at {params.pressure_angle:g} degrees",
+            teeth_allowed(params, b, n_min),
             reason=f"{params.n} teeth would be pointed",
         )
-    b = params.backlash_in
+    if _build(params, b, 0.0).valley <= 0:
+        raise params.error(
+            "teeth",
+            params.n,
+            teeth_allowed(params, b, n_min),
+            reason="the valley between teeth closes above the root circle",
+        )
     b_max = backlash_limit(params)
     if b >= b_max:
         raise params.error(
