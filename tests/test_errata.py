@@ -158,6 +158,7 @@ def test_e2_tooth_thickness_is_pitch_less_backlash_halved() -> None:
     assert printed == pytest.approx(P / 2.01)  # pi / (2.01 pi / P): a reciprocal length
     assert printed == pytest.approx(1.9900, abs=1e-4)
     assert printed > p  # a tooth wider than tooth + space
+    assert math.degrees(printed / tb["r"]) == pytest.approx(76.0, abs=0.05)  # tau > 2 sectors
     intent = p / 2.01
     assert intent == pytest.approx(0.39075, abs=1e-5)
     assert p - 2 * intent == pytest.approx(0.00391, abs=1e-5)  # its pair backlash, in
@@ -177,8 +178,12 @@ def test_e2_tooth_thickness_is_pitch_less_backlash_halved() -> None:
     assert np.mean(t8) / np.mean(t4) == pytest.approx(0.5, abs=0.01)
     assert tp.eq_3_3_tooth_thickness(math.pi / (2 * P)) / printed == pytest.approx(2.0)
 
+    # Figure 3-1 row 13 (P = 2) holds p/2.01 (OCR "8.78149075"): the evident intent of Eq. 3-3.
+    assert math.pi / 2 / 2.01 == pytest.approx(0.78149075, abs=1e-7)
     # Figure 3-2, row 33 (12 teeth, P = 2): [X4], [Y4] = (0.59928183, 2.29814845), the root
     # circle at polar angle tau.  That tau is (p - b)/2 / r to 7 digits, not (p/2.01) / r.
+    # (The OCR prints X4 as 0.98928183 and the equal [PCX] as 0.99828183; only the reading
+    # 0.599... puts the point on any circle of the gear, the root circle, to 1e-9.)
     tb2 = textbook(pitch=2.0)
     x4, y4 = 0.59928183, 2.29814845
     assert math.hypot(x4, y4) == pytest.approx(tb2["rf"], abs=1e-7)
@@ -237,6 +242,8 @@ def test_e3_involute_unwinds_from_the_base_circle(default_outline: np.ndarray) -
     # The worst distance between the pitch-circle flank and the right one.
     hd = Polygon(printed_14).hausdorff_distance(Polygon(fixed_14))
     assert hd == pytest.approx(0.0300, abs=5e-4)
+    assert tp.all_but("base_circle", N, P, PHI).beta_f == pytest.approx(0.05983, abs=1e-5)
+    assert tb["tip_polar"] == pytest.approx(0.08044, abs=1e-5)
 
     # Figure 3-1 (P = 2, 12 teeth, 14.5 deg): the first rows' 2.90444292 is D_B/2, not D/2 = 3.
     tb2 = textbook(pitch=2.0)
@@ -308,6 +315,7 @@ def test_e5_eq_3_25_turns_the_flank_half_round_instead_of_mirroring(
     # the far flank of the printed sheet lands across the centre
     far = tp.all_but("mirror", N, P, PHI).t2
     assert np.all(far[1:, 1] < 0)
+    assert math.degrees(polar(far[1:2])[1][0]) % 360 == pytest.approx(195.25, abs=0.005)
     assert not Polygon(tp.all_but("mirror", N, P, PHI).outline()).is_valid
 
     # The generated tooth is its own mirror image about its centre line (polar angle
@@ -355,6 +363,8 @@ def test_e6_far_flank_turned_by_tau_plus_two_inv_phi(default_outline: np.ndarray
     _, start_fixed = polar(fixed.c[:1])
     assert start_printed[0] == pytest.approx(printed.tau, abs=1e-12)
     assert start_fixed[0] - start_printed[0] == pytest.approx(2 * tb["inv"], abs=1e-12)
+    assert math.degrees(start_printed[0]) == pytest.approx(14.62, abs=0.005)
+    assert math.degrees(start_fixed[0]) == pytest.approx(15.25, abs=0.005)
 
 
 # --------------------------------------------------------------------------------------------
@@ -561,6 +571,7 @@ def test_checked_equations_are_correct(default_outline: np.ndarray) -> None:
     assert (D, p, a, d, D_R) == pytest.approx((3.0, 0.785398, 0.25, 0.3125, 2.375), abs=1e-6)
     assert D_B == pytest.approx(2.904443, abs=1e-6)
     assert D_R == pytest.approx(D - 2 * d)
+    assert D_B / 2 - D_R / 2 == pytest.approx(0.2647, abs=1e-4)  # root inside base (E8)
     t = (p - b) / 2
     assert t == pytest.approx(0.95 * (p - t))  # Eq. 3-8 is the prose's 95 %
     poly = Polygon(default_outline)
@@ -629,8 +640,12 @@ def test_m_radial_flank_is_not_an_undercut() -> None:
     """Section 3.1: the radial lines below the base circle "create an undercut ..., allowing the
     tips of the other gear's teeth to move within the otherwise narrowed valley".  They do not:
     two default gears in mesh keep much less than the designed backlash, because the mate's tip
-    corner runs into the radial flank (12 < 2 / sin^2(14.5 deg) = 32, the textbook no-undercut
-    count).  At 20 deg, where the mate's tip stays on the involute, the measured play is b."""
+    corner runs into the radial flank.  The textbook interference-free count for two equal
+    gears, 2 (1 + sqrt(1 + 3 sin^2 phi)) / (3 sin^2 phi), is 22.2 at 14.5 deg; at 20 deg it is
+    12.3, 12 teeth barely reach below the base circle, and the measured play is b."""
+    for phi_deg, limit in ((14.5, 22.2), (20.0, 12.3)):
+        s2 = math.sin(math.radians(phi_deg)) ** 2
+        assert 2 * (1 + math.sqrt(1 + 3 * s2)) / (3 * s2) == pytest.approx(limit, abs=0.05)
     tb = textbook()
     play = free_play(outline_of(gear_drawing(gear())), N, P, 60)
     assert 0 < play < tb["b"] - 0.006
