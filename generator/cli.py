@@ -164,9 +164,10 @@ def cmd_gear(args: argparse.Namespace) -> int:
     opts = write_options(args, params)
     max_teeth = number("--max-teeth", args.max_teeth, "a whole number")
     jobs, lines, warnings = report.gear_jobs(params, paths, opts, max_teeth)
+    write_all(jobs)
+    # only once the files are written: a refused write must leave one line on stderr
     for w in warnings:
         print(f"warning: {w}", file=sys.stderr)
-    write_all(jobs)
     print("\n".join(lines))
     for path in paths:
         print(f"wrote {path}")
