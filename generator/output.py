@@ -60,7 +60,8 @@ def write_all(jobs: Sequence[tuple[Path, Render]]) -> None:
     except OSError as exc:
         for tmp, _ in temps:
             _remove(tmp)
-        raise GearsheetError("-o", str(exc.filename or path), "a writable path",
+        # name the path the user gave, not the temporary file beside it
+        raise GearsheetError("-o", str(path), "a writable path",
                              reason=exc.strerror or "write failed") from exc
     mode = 0o666 & ~_umask()
     for tmp, path in temps:
