@@ -1,0 +1,36 @@
+"""``make bench``: run every benchmark section and print its table.
+
+A section is a module ``bench/bench_<name>.py`` with ``TITLE`` and ``run() -> list[str]`` (the
+table's lines).  Add a section by adding its name to SECTIONS.  Timings are wall-clock medians
+on whatever machine runs this; they are measurements, not tests, and nothing here fails on a slow
+machine.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+SECTIONS = ["bench_gear"]
+
+
+def main(argv: list[str]) -> int:
+    sys.path.insert(0, str(HERE))
+    sys.path.insert(0, str(HERE.parent))
+    chosen = argv or SECTIONS
+    for name in chosen:
+        module = importlib.import_module(name)
+        start = time.perf_counter()
+        lines = module.run()
+        title = getattr(module, "TITLE", name)
+        print(f"== {title} ({time.perf_counter() - start:.1f} s)")
+        print("\n".join(lines))
+        print()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
