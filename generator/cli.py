@@ -96,6 +96,8 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--hpgl-arcs", action="store_true", help="as for gear")
     ev.add_argument("--speed", metavar="CM_S", help="as for gear")
     ev.add_argument("--bed", metavar="WxH", help="as for gear")
+    ev.add_argument("--tolerance", metavar="T",
+                    help="cut files: deviation from the true profile, inches (0.001)")
     ev.add_argument("--quiet", action="store_true", help="no progress or per-column report")
     return parser
 

@@ -27,6 +27,9 @@ class Piece:
     turn: float = 0.0  # clockwise turn applied after the curve (tooth n: n * S)
     shift: tuple[float, float] = (0.0, 0.0)  # then this translation
     radius: float = 0.0  # arcs: radius about ``centre``; ts are clockwise polar angles from +Y
+    # Vertices given as they are (the evaluator's cells), not computed from the curve: the
+    # curve then only serves to measure how far they lie from the exact profile.
+    fixed: Array | None = None
 
     @property
     def centre(self) -> tuple[float, float]:
@@ -39,6 +42,8 @@ class Piece:
 
     @property
     def points(self) -> Array:
+        if self.fixed is not None:
+            return self.fixed
         return self.at(self.ts)
 
     def moved(self, turn: float = 0.0, shift: tuple[float, float] = (0.0, 0.0)) -> Piece:
@@ -46,7 +51,11 @@ class Piece:
         sx, sy = self.shift
         c, s = math.cos(turn), math.sin(turn)
         new_shift = (sx * c + sy * s + shift[0], sy * c - sx * s + shift[1])
-        return Piece(self.kind, self.curve, self.ts, self.turn + turn, new_shift, self.radius)
+        fixed = None
+        if self.fixed is not None:
+            fixed = rotate(self.fixed, turn) + np.asarray(shift, dtype=float)
+        return Piece(self.kind, self.curve, self.ts, self.turn + turn, new_shift, self.radius,
+                     fixed)
 
     @property
     def arc_angles(self) -> tuple[float, float]:

@@ -14,6 +14,7 @@ from typing import Any
 
 from .plotter import TEMPLATE_DIR
 
+OUTLINE_SHEET = "Outline"
 _PLACEHOLDER = re.compile(r"\{([a-z]+:)?([A-Za-z_0-9]+)\}")
 _ADDRESS = re.compile(r"\$?([A-Z]+)\$?(\d+)")
 
@@ -205,6 +206,55 @@ def render_scalar(layout: Layout, pattern: str) -> str:
         return abs_addr(layout.names[name])
 
     return _PLACEHOLDER.sub(sub, pattern)
+
+
+def status_formula(lay: Layout, nmax: int) -> str:
+    """A visible message: OK, or what is wrong and how to fix it (the checks of geometry.build)."""
+    c = {k: abs_addr(lay.cell_of(k)) for k in ("N", "P", "phi_deg", "s", "D_R", "tip_land",
+                                            "valley_angle", "b_in", "K")}
+    regen = (
+        f'"Only {nmax} tooth columns in this file: regenerate it with: gearsheet gear --teeth "'
+        f'&{c["N"]}&" --diametral-pitch "&{c["P"]}&" --pressure-angle "&{c["phi_deg"]}'
+        f'&" --shaft "&{c["s"]}&" --max-teeth "&{c["N"]}&" -o gear.xlsx"'
+    )
+    return (
+        f'=IF({c["N"]}>{nmax},{regen},'
+        f'IF({c["N"]}<>INT({c["N"]}),"Number of Teeth must be a whole number",'
+        f'IF({c["N"]}<3,"Number of Teeth must be 3 or more",'
+        f'IF({c["tip_land"]}<=0,"Pointed teeth: use more teeth, a smaller pressure angle or '
+        f'less backlash",'
+        f'IF({c["valley_angle"]}<=0,"The valley between teeth is closed: reduce the kerf",'
+        f'IF({c["s"]}>={c["D_R"]},"The shaft does not fit inside the root circle",'
+        f'"OK"))))))'
+    )
+
+
+def outline_index(rows: int, i: int) -> tuple[int, int, int]:
+    """Outline row i -> (tooth n, row in the tooth block, X column in the tooth block), 1-based
+    within the block: T1 rows top down, T2 rows bottom up, then C rows top down."""
+    n, j = divmod(i, 3 * rows)
+    part, k = divmod(j, rows)
+    row = rows - k if part == 1 else k + 1
+    return n, row, 6 * n + 1 + 2 * part
+
+
+def outline_template(lay: Layout, plan: SheetPlan, pattern: str) -> str:
+    """Outline formulas live on their own sheet: named cells and the tooth block are the Gear
+    sheet's, {col:...} are this sheet's columns A, B, C, D."""
+    local = {oc.key: i + 1 for i, oc in enumerate(lay.outline_columns)}
+    sheet = f"'{lay.sheet}'!"
+
+    def sub(m: re.Match[str]) -> str:
+        kind, name = m.group(1), m.group(2)
+        if kind == "col:":
+            return f"${col_letter(local[name])}{{r}}"
+        if name == "teeth":
+            return sheet + plan.teeth_range()
+        if name == "rows":
+            return str(lay.rows)
+        return sheet + abs_addr(lay.cell_of(name))
+
+    return re.sub(r"\{([a-z]+:)?([A-Za-z_0-9]+)\}", sub, pattern)
 
 
 def _columns(raw: list[dict[str, Any]]) -> tuple[Column, ...]:

@@ -17,6 +17,7 @@ import io
 import re
 import zipfile
 from collections.abc import Iterator
+from dataclasses import replace
 from typing import Any, BinaryIO
 
 from openpyxl import Workbook
@@ -33,19 +34,22 @@ from openpyxl.worksheet.datavalidation import DataValidation
 from .errors import GearsheetError
 from .geometry import build
 from .layout import (
+    OUTLINE_SHEET,
     Column,
     Layout,
     SheetPlan,
     abs_addr,
     col_letter,
     load_layout,
+    outline_index,
+    outline_template,
     rel_addr,
     render_scalar,
     split_addr,
+    status_formula,
 )
 from .params import TEETH_MAX, GearParams
 
-OUTLINE_SHEET = "Outline"
 _FIXED_DATE = "2002-05-10T00:00:00Z"  # the thesis's date: no generation timestamp in the file
 _ZIP_DATE = (2002, 5, 10, 0, 0, 0)
 
@@ -67,10 +71,6 @@ def check_max_teeth(params: GearParams, max_teeth: float | None) -> int:
             "--max-teeth", max_teeth, f"a whole number from {n} (the gear's teeth) to {TEETH_MAX}"
         )
     return int(max_teeth)
-
-
-def regenerate_command(nmax_hint: str = "the new N") -> str:
-    return f"gearsheet gear --teeth N --diametral-pitch P --max-teeth N -o gear.xlsx ({nmax_hint})"
 
 
 def _cell(ws: Any, value: Any, **style: Any) -> WriteOnlyCell:
@@ -141,27 +141,6 @@ def _previous_section(lay: Layout, d: Any) -> str:
     return lay.derived[i - 1].section if i else ""
 
 
-def status_formula(lay: Layout, nmax: int) -> str:
-    """A visible message: OK, or what is wrong and how to fix it (the checks of geometry.build)."""
-    c = {k: abs_addr(lay.cell_of(k)) for k in ("N", "P", "phi_deg", "s", "D_R", "tip_land",
-                                            "valley_angle", "b_in", "K")}
-    regen = (
-        f'"Only {nmax} tooth columns in this file: regenerate it with: gearsheet gear --teeth "'
-        f'&{c["N"]}&" --diametral-pitch "&{c["P"]}&" --pressure-angle "&{c["phi_deg"]}'
-        f'&" --shaft "&{c["s"]}&" --max-teeth "&{c["N"]}&" -o gear.xlsx"'
-    )
-    return (
-        f'=IF({c["N"]}>{nmax},{regen},'
-        f'IF({c["N"]}<>INT({c["N"]}),"Number of Teeth must be a whole number",'
-        f'IF({c["N"]}<3,"Number of Teeth must be 3 or more",'
-        f'IF({c["tip_land"]}<=0,"Pointed teeth: use more teeth, a smaller pressure angle or '
-        f'less backlash",'
-        f'IF({c["valley_angle"]}<=0,"The valley between teeth is closed: reduce the kerf",'
-        f'IF({c["s"]}>={c["D_R"]},"The shaft does not fit inside the root circle",'
-        f'"OK"))))))'
-    )
-
-
 def _data_cells(lay: Layout, plan: SheetPlan) -> Iterator[list[Any]]:
     """The header row and the rows of the calculated block on the Gear sheet."""
     tooth_n = {}
@@ -198,38 +177,18 @@ def _data_cells(lay: Layout, plan: SheetPlan) -> Iterator[list[Any]]:
 
 def _outline_rows(lay: Layout, plan: SheetPlan) -> Iterator[list[Any]]:
     cols = lay.outline_columns
-    tmpl = {oc.key: _outline_template(lay, plan, oc.formula) for oc in cols if oc.formula}
+    tmpl = {oc.key: outline_template(lay, plan, oc.formula) for oc in cols if oc.formula}
     yield [oc.header for oc in cols]
-    per_tooth = 3 * lay.rows
     for i in range(plan.outline_length):
         r = 2 + i
-        n, j = divmod(i, per_tooth)
+        n, row_in_block, xcol = outline_index(lay.rows, i)
         row: list[Any] = []
         for oc in cols:
             if oc.constant:
-                row.append(int(oc.constant.format(n=n, j=j)))
+                row.append(int(oc.constant.format(n=n, row=row_in_block, xcol=xcol)))
             else:
                 row.append(tmpl[oc.key].format(r=r, q=r - 1))
         yield row
-
-
-def _outline_template(lay: Layout, plan: SheetPlan, pattern: str) -> str:
-    """Outline formulas live on their own sheet: named cells and the tooth block are the Gear
-    sheet's, {col:...} are this sheet's columns A, B, C, D."""
-    local = {oc.key: i + 1 for i, oc in enumerate(lay.outline_columns)}
-    sheet = f"'{lay.sheet}'!"
-
-    def sub(m: re.Match[str]) -> str:
-        kind, name = m.group(1), m.group(2)
-        if kind == "col:":
-            return f"${col_letter(local[name])}{{r}}"
-        if name == "teeth":
-            return sheet + plan.teeth_range()
-        if name == "rows":
-            return str(lay.rows)
-        return sheet + abs_addr(lay.cell_of(name))
-
-    return re.sub(r"\{([a-z]+:)?([A-Za-z_0-9]+)\}", sub, pattern)
 
 
 def _validations(ws: Any, lay: Layout, nmax: int) -> None:
@@ -265,7 +224,7 @@ def _chart(lay: Layout, plan: SheetPlan, outline_ws: Any, gear_ws: Any) -> Scatt
     last = 1 + plan.outline_length
     black = GraphicalProperties(ln=LineProperties(solidFill="000000", w=9525))
     for ws, xcol, ycol, r1, r2, name in (
-        (outline_ws, 3, 4, 2, last, "gear"),
+        (outline_ws, 4, 5, 2, last, "gear"),
         (gear_ws, plan.col["HX"], plan.col["HY"], plan.r0, plan.r0 + 360, "shaft hole"),
     ):
         xs = Reference(ws, min_col=xcol, min_row=r1, max_row=r2)
@@ -302,13 +261,14 @@ def _chart(lay: Layout, plan: SheetPlan, outline_ws: Any, gear_ws: Any) -> Scatt
 
 
 def write_workbook(stream: BinaryIO, *, params: GearParams, max_teeth: int,
-                   pair_with: GearParams | None = None) -> None:
-    """Write the workbook for ``params`` with ``max_teeth`` tooth column sets to ``stream``."""
+                   pair_with: GearParams | None = None, rows: int | None = None) -> None:
+    """Write the workbook for ``params`` with ``max_teeth`` tooth column sets to ``stream``.
+    ``rows`` overrides the layout's rows per curve column (small test workbooks)."""
     if pair_with is not None:
         raise GearsheetError("-o", ".xlsx", "a single gear for now",
                              reason="the Pair sheet is not written yet")
     build(params)  # refuse a gear the CLI would refuse, before writing anything
-    lay = load_layout()
+    lay = load_layout() if rows is None else replace(load_layout(), rows=rows)
     plan = lay.sheet_for(max_teeth)
     wb = Workbook(write_only=True)
     ws = wb.create_sheet(lay.sheet)
@@ -337,11 +297,11 @@ def write_workbook(stream: BinaryIO, *, params: GearParams, max_teeth: int,
         for c, cell in cells.items():
             row[c - 1] = cell
         ws.append(row)
-    rows = _data_cells(lay, plan)
-    header = next(rows)
+    data = _data_cells(lay, plan)
+    header = next(data)
     ws.append([_cell(ws, h, font=_BOLD, alignment=Alignment(horizontal="center"))
                if h is not None else None for h in header])
-    for row in rows:
+    for row in data:
         ws.append(row)
     for orow in _outline_rows(lay, plan):
         outline_ws.append(orow)
