@@ -27,7 +27,7 @@ from .engine import BLANK_TEXT, Grid, build_grids, evaluate
 from .errors import GearsheetError
 from .gear import drawing_deviation, sampling_budget
 from .geometry import Array, Gear, build, rotate
-from .layout import OUTLINE_SHEET, Layout, SheetPlan, col_letter, load_layout, split_addr
+from .layout import Layout, SheetPlan, col_letter, load_layout, split_addr
 from .params import GearParams
 from .sampling import deviation
 from .xlsx_reader import EMPTY, NUMBER, TEXT, Book, r1c1_key, read_book
@@ -204,7 +204,8 @@ def _expected_cells(g: Gear, lay: Layout, plan: SheetPlan
             out.append((tc.header.format(n=n), lay.sheet, plan.col[key], plan.r0, teeth[key]))
     outline = outline_columns(g, lay, plan.nmax, base)
     for i, oc in enumerate(lay.outline_columns):
-        out.append((f"{OUTLINE_SHEET}: {oc.header}", OUTLINE_SHEET, i + 1, 2, outline[oc.key]))
+        out.append((f"{lay.outline_sheet}: {oc.header}", lay.outline_sheet, i + 1, 2,
+                    outline[oc.key]))
     return out
 
 
@@ -322,7 +323,7 @@ def _check_formulas(book: Book, grids: dict[str, Grid], lay: Layout, plan: Sheet
     orows = np.arange(2, 2 + plan.outline_length)
     for i, oc in enumerate(lay.outline_columns):
         if oc.formula:
-            blocks.append((OUTLINE_SHEET, orows, i + 1,
+            blocks.append((lay.outline_sheet, orows, i + 1,
                            outline_template(lay, plan, oc.formula).format(r=2, q=1)))
     for sheet, rows, c, text in blocks:
         want = gid_of.get((sheet, r1c1_key(text.lstrip("="), int(rows[0]), c)), -2)

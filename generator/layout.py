@@ -14,7 +14,6 @@ from typing import Any
 
 from .plotter import TEMPLATE_DIR
 
-OUTLINE_SHEET = "Outline"
 _PLACEHOLDER = re.compile(r"\{([a-z]+:)?([A-Za-z_0-9]+)\}")
 _ADDRESS = re.compile(r"\$?([A-Z]+)\$?(\d+)")
 
@@ -116,6 +115,7 @@ class Layout:
     status: dict[str, str]
     frame: dict[str, Any]
     names: dict[str, str] = field(default_factory=dict)
+    outline_sheet: str = "Outline"
 
     def cell_of(self, key: str) -> str:
         """A1 address (no $) of an input or derived value."""
@@ -301,4 +301,5 @@ def load_layout() -> Layout:
         status=data["status"],
         frame=data["frame"],
         names=names,
+        outline_sheet=sheet["outline_sheet"],
     )

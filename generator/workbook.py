@@ -34,7 +34,6 @@ from openpyxl.worksheet.datavalidation import DataValidation
 from .errors import GearsheetError
 from .geometry import build
 from .layout import (
-    OUTLINE_SHEET,
     Column,
     Layout,
     SheetPlan,
@@ -80,8 +79,8 @@ def _cell(ws: Any, value: Any, **style: Any) -> WriteOnlyCell:
     return c
 
 
-def _top_rows(ws: Any, lay: Layout, plan: SheetPlan, params: GearParams
-              ) -> dict[int, dict[int, Any]]:
+def _top_rows(ws: Any, lay: Layout, plan: SheetPlan, params: GearParams,
+              inputs: dict[str, str] | None = None) -> dict[int, dict[int, Any]]:
     """Cells above the calculated block, as {row: {column: cell}}."""
     cells: dict[int, dict[int, Any]] = {}
 
@@ -103,8 +102,11 @@ def _top_rows(ws: Any, lay: Layout, plan: SheetPlan, params: GearParams
         col, row = split_addr(inp.cell)
         put(rel_addr(col - 2, row), inp.label, font=_BOLD)
         put(rel_addr(col - 1, row), inp.symbol)
-        put(inp.cell, values[inp.key], fill=_INPUT_FILL, border=_INPUT_BORDER,
-            protection=Protection(locked=False), font=_BOLD)
+        if inputs is None:
+            put(inp.cell, values[inp.key], fill=_INPUT_FILL, border=_INPUT_BORDER,
+                protection=Protection(locked=False), font=_BOLD)
+        else:  # follows other sheets: not an input here
+            put(inp.cell, inputs[inp.key], font=_BOLD)
         put(rel_addr(col + 1, row), inp.unit)
     st = lay.status
     put(st["nmax_label_cell"], "Tooth Columns (Nmax)", font=_BOLD)
@@ -218,31 +220,32 @@ def _validations(ws: Any, lay: Layout, nmax: int) -> None:
         ws.data_validations.append(dv)
 
 
-def _chart(lay: Layout, plan: SheetPlan, outline_ws: Any, gear_ws: Any) -> ScatterChart:
+def _series(ws: Any, xcol: int, ycol: int, r1: int, r2: int, name: str,
+            visible: bool = True, width: int = 9525, colour: str = "000000") -> Series:
+    s = Series(Reference(ws, min_col=ycol, min_row=r1, max_row=r2),
+               Reference(ws, min_col=xcol, min_row=r1, max_row=r2), title=name)
+    s.marker.symbol = "none"
+    s.smooth = False
+    line = LineProperties(solidFill=colour, w=width) if visible else LineProperties(noFill=True)
+    s.graphicalProperties = GraphicalProperties(ln=line)
+    return s
+
+
+def _cells_series(ws: Any, block: dict[str, Any], name: str, visible: bool,
+                  colour: str = "000000") -> Series:
+    (xc, xr0), (_, xr1) = split_addr(block["x_cells"][0]), split_addr(block["x_cells"][1])
+    (yc, yr0), (_, yr1) = split_addr(block["y_cells"][0]), split_addr(block["y_cells"][1])
+    assert (xr0, xr1) == (yr0, yr1)
+    return _series(ws, xc, yc, xr0, xr1, name, visible, colour=colour)
+
+
+def _scatter(series: list[Series], size_cm: float = 15) -> ScatterChart:
+    """Thin lines, no markers, no legend, square chart with a square inner plot area: with an
+    invisible square frame series both axes see the same data range on the same length, so
+    they scale alike and a round gear looks round, whatever the inputs."""
     chart = ScatterChart(scatterStyle="line")
     chart.style = 1
-    last = 1 + plan.outline_length
-    black = GraphicalProperties(ln=LineProperties(solidFill="000000", w=9525))
-    for ws, xcol, ycol, r1, r2, name in (
-        (outline_ws, 4, 5, 2, last, "gear"),
-        (gear_ws, plan.col["HX"], plan.col["HY"], plan.r0, plan.r0 + 360, "shaft hole"),
-    ):
-        xs = Reference(ws, min_col=xcol, min_row=r1, max_row=r2)
-        ys = Reference(ws, min_col=ycol, min_row=r1, max_row=r2)
-        s = Series(ys, xs, title=name)
-        s.marker.symbol = "none"
-        s.smooth = False
-        s.graphicalProperties = black
-        chart.series.append(s)
-    fr = lay.frame
-    (xc, xr0), (_, xr1) = split_addr(fr["x_cells"][0]), split_addr(fr["x_cells"][1])
-    (yc, yr0), (_, yr1) = split_addr(fr["y_cells"][0]), split_addr(fr["y_cells"][1])
-    frame = Series(Reference(gear_ws, min_col=yc, min_row=yr0, max_row=yr1),
-                   Reference(gear_ws, min_col=xc, min_row=xr0, max_row=xr1), title="frame")
-    frame.marker.symbol = "none"
-    frame.smooth = False
-    frame.graphicalProperties = GraphicalProperties(ln=LineProperties(noFill=True))
-    chart.series.append(frame)
+    chart.series.extend(series)
     chart.legend = None
     # No chart title: LibreOffice shows a cell-linked title as "Chart Title"; the live title sits
     # in the cell above the chart instead.
@@ -251,52 +254,44 @@ def _chart(lay: Layout, plan: SheetPlan, outline_ws: Any, gear_ws: Any) -> Scatt
         axis.title = name
         axis.majorGridlines = None
         axis.crosses = "min"
-    # Square chart and square inner plot area: with the frame series both axes see the same data
-    # range on the same length, so they scale alike and a round gear looks round.
-    chart.width = 15
-    chart.height = 15
+    chart.width = size_cm
+    chart.height = size_cm
     chart.plot_area.layout = ChartLayout(manualLayout=ManualLayout(
         layoutTarget="inner", xMode="edge", yMode="edge", x=0.13, y=0.1, w=0.8, h=0.8))
     return chart
 
 
-def write_workbook(stream: BinaryIO, *, params: GearParams, max_teeth: int,
-                   pair_with: GearParams | None = None, rows: int | None = None) -> None:
-    """Write the workbook for ``params`` with ``max_teeth`` tooth column sets to ``stream``.
-    ``rows`` overrides the layout's rows per curve column (small test workbooks)."""
-    if pair_with is not None:
-        raise GearsheetError("-o", ".xlsx", "a single gear for now",
-                             reason="the Pair sheet is not written yet")
-    build(params)  # refuse a gear the CLI would refuse, before writing anything
-    lay = load_layout() if rows is None else replace(load_layout(), rows=rows)
-    plan = lay.sheet_for(max_teeth)
-    wb = Workbook(write_only=True)
+def _gear_chart(lay: Layout, plan: SheetPlan, outline_ws: Any, gear_ws: Any) -> ScatterChart:
+    last = 1 + plan.outline_length
+    return _scatter([
+        _series(outline_ws, 4, 5, 2, last, "gear"),
+        _series(gear_ws, plan.col["HX"], plan.col["HY"], plan.r0, plan.r0 + 360, "shaft hole"),
+        _cells_series(gear_ws, lay.frame, "frame", visible=False),
+    ])
+
+
+def _write_gear(wb: Any, lay: Layout, plan: SheetPlan, params: GearParams,
+                inputs: dict[str, str] | None = None, chart: bool = True) -> tuple[Any, Any]:
+    """A gear sheet, its outline sheet and (for the Gear sheet) its chart sheet.  ``inputs``
+    replaces the input values by formulas (gear 2 of a pair follows the Gear and Pair sheets)."""
     ws = wb.create_sheet(lay.sheet)
-    chart_ws = wb.create_sheet(lay.chart_sheet)
-    outline_ws = wb.create_sheet(OUTLINE_SHEET)
+    chart_ws = wb.create_sheet(lay.chart_sheet) if chart else None
+    outline_ws = wb.create_sheet(lay.outline_sheet)
     for c, width in ((1, 26), (2, 10), (3, 16), (4, 44), (5, 22), (6, 8), (7, 12), (8, 36)):
         ws.column_dimensions[col_letter(c)].width = width
     ws.freeze_panes = f"B{lay.first_data_row}"
-    ws.protection.sheet = True
-    outline_ws.protection.sheet = True
-    chart_ws.protection.sheet = True
-    _validations(ws, lay, max_teeth)
+    for sheet in (ws, outline_ws, chart_ws):
+        if sheet is not None:
+            sheet.protection.sheet = True
+    if inputs is None:
+        _validations(ws, lay, plan.nmax)
     status = lay.status["cell"]
     ws.conditional_formatting.add(
         status,
         FormulaRule(formula=[f'{status}<>"OK"'], fill=PatternFill("solid", fgColor="F4CCCC"),
                     font=Font(bold=True, color="9C0006")))
-
-    top = _top_rows(ws, lay, plan, params)
-    for r in range(1, lay.header_row):
-        cells = top.get(r, {})
-        if not cells:
-            ws.append([])
-            continue
-        row: list[Any] = [None] * max(cells)
-        for c, cell in cells.items():
-            row[c - 1] = cell
-        ws.append(row)
+    top = _top_rows(ws, lay, plan, params, inputs)
+    _append_rows(ws, top, lay.header_row - 1)
     data = _data_cells(lay, plan)
     header = next(data)
     ws.append([_cell(ws, h, font=_BOLD, alignment=Alignment(horizontal="center"))
@@ -305,9 +300,113 @@ def write_workbook(stream: BinaryIO, *, params: GearParams, max_teeth: int,
         ws.append(row)
     for orow in _outline_rows(lay, plan):
         outline_ws.append(orow)
-    chart_ws.append([_cell(chart_ws, f"='{lay.sheet}'!{abs_addr(lay.cell_of('title'))}",
-                           font=Font(bold=True, size=14))])
-    chart_ws.add_chart(_chart(lay, plan, outline_ws, ws), "A3")
+    if chart_ws is not None:
+        chart_ws.append([_cell(chart_ws, f"='{lay.sheet}'!{abs_addr(lay.cell_of('title'))}",
+                               font=Font(bold=True, size=14))])
+        chart_ws.add_chart(_gear_chart(lay, plan, outline_ws, ws), "A3")
+    return ws, outline_ws
+
+
+def _append_rows(ws: Any, cells: dict[int, dict[int, Any]], last_row: int) -> None:
+    for r in range(1, last_row + 1):
+        row_cells = cells.get(r, {})
+        if not row_cells:
+            ws.append([])
+            continue
+        row: list[Any] = [None] * max(row_cells)
+        for c, cell in row_cells.items():
+            row[c - 1] = cell
+        ws.append(row)
+
+
+def _write_pair(wb: Any, plans: dict[str, SheetPlan], p2: GearParams) -> Any:
+    """The Pair sheet: gear 2's inputs, the pair's derived values, both gears placed in mesh and
+    a chart of them; typing a driver turn in the turn cell steps through the mesh."""
+    from .pair_layout import load_pair_layout, pair_status_formula, pair_template
+
+    pl = load_pair_layout()
+    gear, gear2 = plans["gear"], plans["gear2"]
+    ws = wb.create_sheet(pl.sheet, 1)
+    ws.protection.sheet = True
+    for c, width in ((1, 34), (2, 14), (3, 16), (4, 40)):
+        ws.column_dimensions[col_letter(c)].width = width
+    cells: dict[int, dict[int, Any]] = {}
+
+    def put(addr: str, value: Any, **style: Any) -> None:
+        col, row = split_addr(addr)
+        cells.setdefault(row, {})[col] = _cell(ws, value, **style)
+
+    put("A1", "Pair of Gears: gear 1 is the Gear sheet's gear", font=_TITLE)
+    put("A2", "Inputs", font=_TITLE)
+    values = {"N2": int(p2.teeth), "s2": p2.shaft, "theta": 0.0}
+    for inp in pl.inputs:
+        col, row = split_addr(inp.cell)
+        put(rel_addr(col - 2, row), inp.label, font=_BOLD)
+        put(rel_addr(col - 1, row), inp.symbol)
+        put(inp.cell, values[inp.key], fill=_INPUT_FILL, border=_INPUT_BORDER,
+            protection=Protection(locked=False), font=_BOLD)
+        put(rel_addr(col + 1, row), inp.unit)
+    put(pl.status["label_cell"], "Status", font=_BOLD)
+    put(pl.status["cell"], pair_status_formula(pl, gear.layout, gear2.nmax), font=_BOLD)
+    put(pl.chart_anchor.rstrip("0123456789") + "1", "=" + abs_addr(pl.cell_of("title")),
+        font=Font(bold=True, size=14))
+    for i, d in enumerate(pl.derived):
+        if d.section and (i == 0 or d.section != pl.derived[i - 1].section):
+            put(f"A{d.row - 1}", d.section, font=_TITLE)
+        put(f"A{d.row}", d.label)
+        put(f"B{d.row}", d.symbol)
+        put(d.cell, pair_template(d.formula, plans, pl), number_format="0.000000000")
+        put(f"D{d.row}", d.note)
+    for block, label in ((pl.frame, "Chart frame (invisible, equal axes)"),
+                         (pl.centres, "Line of centres")):
+        put(block["label_cell"], label)
+        for addr, f in zip(block["x_cells"] + block["y_cells"],
+                           block["x_formulas"] + block["y_formulas"], strict=True):
+            put(addr, pair_template(f, plans, pl), number_format="0.0000")
+    _append_rows(ws, cells, max(cells))
+    data_ws = wb.create_sheet(pl.data_sheet)
+    data_ws.protection.sheet = True
+    r0 = pl.first_data_row
+    lengths = {"outline": gear.outline_length, "outline2": gear2.outline_length, "hole": 361}
+    data_ws.append([_cell(data_ws, c.header, font=_BOLD) for c in pl.columns])
+    templates = [(pair_template(c.formula, plans, pl), lengths[c.rows]) for c in pl.columns]
+    offset = gear.r0 - r0  # the gear sheets' data row of this sheet's row r
+    for r in range(r0, r0 + max(n for _, n in templates)):
+        data_ws.append([tmpl.format(r=r, h=r + offset) if r < r0 + n else None
+                        for tmpl, n in templates])
+    last1 = r0 + gear.outline_length - 1
+    last2 = r0 + gear2.outline_length - 1
+    cx = pl.col_of
+    pair_chart = _scatter([
+        _series(data_ws, cx("g1x"), cx("g1y"), r0, last1, "gear 1"),
+        _series(data_ws, cx("g2x"), cx("g2y"), r0, last2, "gear 2"),
+        _series(data_ws, cx("h1x"), cx("h1y"), r0, r0 + 360, "hole 1"),
+        _series(data_ws, cx("h2x"), cx("h2y"), r0, r0 + 360, "hole 2"),
+        _cells_series(ws, pl.centres, "line of centres", visible=True, colour="FF7F0E"),
+        _cells_series(ws, pl.frame, "frame", visible=False),
+    ], size_cm=16)
+    ws.add_chart(pair_chart, pl.chart_anchor)
+    return ws
+
+
+def write_workbook(stream: BinaryIO, *, params: GearParams, max_teeth: int,
+                   pair_with: GearParams | None = None, rows: int | None = None) -> None:
+    """Write the workbook for ``params`` with ``max_teeth`` tooth column sets to ``stream``;
+    with ``pair_with``, also the Pair sheet and gear 2's sheets.  ``rows`` overrides the
+    layout's rows per curve column (small test workbooks)."""
+    build(params)  # refuse a gear the CLI would refuse, before writing anything
+    lay = load_layout() if rows is None else replace(load_layout(), rows=rows)
+    plan = lay.sheet_for(max_teeth)
+    wb = Workbook(write_only=True)
+    _write_gear(wb, lay, plan, params)
+    if pair_with is not None:
+        from .pair_layout import gear2_layout, input_formulas
+
+        build(pair_with)
+        lay2 = gear2_layout(lay.rows)
+        plan2 = lay2.sheet_for(max(max_teeth, int(pair_with.teeth)))
+        _write_gear(wb, lay2, plan2, pair_with, input_formulas(lay, lay2), chart=False)
+        _write_pair(wb, {"gear": plan, "gear2": plan2}, pair_with)
     raw = io.BytesIO()
     wb.save(raw)
     stream.write(_deterministic(raw.getvalue()))
