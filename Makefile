@@ -22,8 +22,13 @@ system:
 
 setup: $(STAMP) system
 
+# The default gear's cut files, picture and workbook; the workbook's chart as LibreOffice draws
+# it; and the headless evaluator run on the workbook, cutting from its evaluated cells.
 gear: setup
-	$(GEARSHEET) gear $(DEFAULT_GEAR) -o out/gear.plt -o out/gear.svg -o out/gear.dxf -o out/gear.png
+	$(GEARSHEET) gear $(DEFAULT_GEAR) -o out/gear.plt -o out/gear.svg -o out/gear.dxf \
+		-o out/gear.png -o out/gear.xlsx
+	$(BIN)/python -m generator.libreoffice chart out/gear.xlsx Chart out/gear-chart.png
+	$(GEARSHEET) eval out/gear.xlsx -o out/gear-from-workbook.plt
 
 lint: $(STAMP)
 	$(BIN)/ruff check generator tests bench
@@ -36,4 +41,4 @@ bench: setup
 	$(BIN)/python bench/run.py
 
 clean:
-	rm -rf out/*.plt out/*.svg out/*.dxf out/*.png out/*.xlsx out/*.gif out/*.pdf
+	rm -f out/*.plt out/*.svg out/*.dxf out/*.png out/*.xlsx out/*.gif out/*.pdf
