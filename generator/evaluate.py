@@ -244,7 +244,6 @@ def compare(vals: Sheetful, book: Book, g: Gear, lay: Layout, plan: SheetPlan) -
                                       None if np.isnan(want[k]) else float(want[k]))
     rep.columns.extend(groups.values())
     _check_formulas(book, vals.grids, lay, plan, rep)
-    _check_cached(book, vals, rep)
     return rep
 
 
@@ -563,11 +562,24 @@ def run_eval(args: argparse.Namespace) -> int:
     params = replace(params, tolerance=tolerance)
     g = build(params)
     rep = compare(vals, book, g, lay, plan)
+    _check_cached(book, vals, rep)
+    second = _check_pair(book, vals, g, lay, plan, tolerance, rep)
     t_eval = time.perf_counter() - t0
-    drawing = assemble(vals, g, lay, plan) if rep.ok or args.force else None
+    drawing = None
+    if rep.ok or args.force:
+        drawing = assemble(vals, g, lay, plan)
+        if second is not None:
+            from .pair import Pair
+            from .pair_report import side_by_side
+
+            g2, lay2, plan2 = second
+            drawing = side_by_side(Pair(g, g2), drawing, assemble(vals, g2, lay2, plan2),
+                                   plate=False)
     lines = [
         f"gearsheet eval: {path}: Nmax {plan.nmax}, {lay.rows} rows; {g.N} teeth, "
-        f"P {g.P:g}/in, {params.pressure_angle:g} deg, shaft {params.shaft:g} in",
+        f"P {g.P:g}/in, {params.pressure_angle:g} deg, shaft {params.shaft:g} in"
+        + (f"; pair with {second[0].N} teeth (sheets {second[1].sheet}, Pair, Mesh)"
+           if second is not None else ""),
         f"  recalculated with {how}",
     ]
     if counts:
@@ -616,6 +628,62 @@ def run_eval(args: argparse.Namespace) -> int:
         for p in paths:
             print(f"wrote {p}")
     return 0 if rep.ok else EXIT_CHECK_FAILED
+
+
+def _check_pair(book: Book, vals: Sheetful, g1: Gear, lay1: Layout, plan1: SheetPlan,
+                tolerance: float, rep: Report) -> tuple[Gear, Layout, SheetPlan] | None:
+    """A pair workbook: gear 2's sheet checked like the Gear sheet (its inputs are formulas of
+    the Gear and Pair sheets), and the Mesh sheet's placed outlines against the pair model."""
+    from .pair import Pair
+    from .pair_layout import gear2_layout, load_pair_layout
+
+    pl = load_pair_layout()
+    if pl.sheet not in book.sheets:
+        return None
+    lay2, plan2 = locate(book, gear2_layout())
+    p2 = replace(read_inputs(vals, lay2, plan2.nmax, tolerance), tolerance=tolerance)
+    g2 = build(p2)
+    rep2 = compare(vals, book, g2, lay2, plan2)
+    for c in rep2.columns:
+        c.name = f"{lay2.sheet}: {c.name}"
+    rep.columns.extend(rep2.columns)
+    rep.formula_problems.extend(rep2.formula_problems)
+    rep.formula_cells += rep2.formula_cells
+    tc, tr = split_addr(pl.cell_of("theta"))
+    theta = vals.value(pl.sheet, tr, tc)
+    if not isinstance(theta, float):
+        raise GearsheetError(f"{pl.sheet}!{pl.cell_of('theta')} (Driver Turn)", theta,
+                             "a number of degrees")
+    pair = Pair(g1, g2)
+    turn1, turn2 = pair.turns(math.radians(theta))
+    half = pair.C / 2
+    o1 = outline_columns(g1, lay1, plan1.nmax)
+    o2 = outline_columns(g2, lay2, plan2.nmax)
+    b1, b2 = base_columns(g1, lay1), base_columns(g2, lay2)
+    left, right = np.array([-half, 0.0]), np.array([half, 0.0])
+    placed = {
+        "g1": rotate(np.stack([o1["o_x"], o1["o_y"]], axis=-1), turn1) + left,
+        "g2": rotate(np.stack([o2["o_x"], o2["o_y"]], axis=-1), turn2) + right,
+        "h1": rotate(np.stack([b1["HX"], b1["HY"]], axis=-1), turn1) + left,
+        "h2": rotate(np.stack([b2["HX"], b2["HY"]], axis=-1), turn2) + right,
+    }
+    res = ColumnResult(f"{pl.data_sheet}: placed gears", 0, 0.0, ABS_TOL)
+    for column in pl.columns:
+        want = placed[column.key[:2]][:, 0 if column.key.endswith("x") else 1]
+        col = pl.col_of(column.key)
+        num, _ = vals.column(pl.data_sheet, col, pl.first_data_row, len(want))
+        diff = np.abs(num - want)
+        diff = np.where(np.isnan(diff), np.inf, diff)
+        res.cells += len(want)
+        res.worst = max(res.worst, float(diff.max()))
+        bad = ~(diff <= ABS_TOL * np.maximum(1.0, np.abs(want)))
+        if bad.any() and not res.first_bad:
+            k = int(np.flatnonzero(bad)[0])
+            r = pl.first_data_row + k
+            res.first_bad = _bad_cell(book, pl.data_sheet, r, col,
+                                      vals.value(pl.data_sheet, r, col), float(want[k]))
+    rep.columns.append(res)
+    return g2, lay2, plan2
 
 
 def model_grids(book: Book, progress: bool = False) -> dict[str, Grid]:
