@@ -123,7 +123,11 @@ def open_zip(path: str) -> zipfile.ZipFile:
 
 def _read(zf: zipfile.ZipFile, path: str, name: str) -> bytes:
     try:
-        data = zf.read(name)
+        info = zf.getinfo(name)
+        # read(n) inflates at most n bytes; read() inflates the whole stream before cutting it
+        # to the declared size, so a member that understates its size would be a zip bomb
+        with zf.open(info) as member:
+            data = member.read(info.file_size)
     except KeyError:
         raise _bad(path, f"it has no {name}") from None
     except (zipfile.BadZipFile, OSError, EOFError, ValueError) as exc:
