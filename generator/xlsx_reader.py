@@ -16,6 +16,7 @@ from __future__ import annotations
 import posixpath
 import re
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from html import unescape
 from typing import Any
@@ -130,7 +131,7 @@ def _read(zf: zipfile.ZipFile, path: str, name: str) -> bytes:
             data = member.read(info.file_size)
     except KeyError:
         raise _bad(path, f"it has no {name}") from None
-    except (zipfile.BadZipFile, OSError, EOFError, ValueError) as exc:
+    except (zipfile.BadZipFile, OSError, EOFError, ValueError, zlib.error) as exc:
         raise _bad(path, f"{name} is corrupt ({exc})") from None
     head = data[:2048].lower()
     if b"<!doctype" in head or b"<!entity" in head:
