@@ -41,6 +41,7 @@ _F = re.compile(rb"<f([^>]*?)(?:/>|>(.*?)</f>)", re.S)
 _V = re.compile(rb"<v>(.*?)</v>", re.S)
 _T = re.compile(rb"<t[^>]*>(.*?)</t>", re.S)
 _ATTR = re.compile(rb'(\w+)="([^"]*)"')
+_DOCTYPE = re.compile(rb"<!(?:DOCTYPE|ENTITY)", re.I)
 
 # A cell or range reference outside string literals: optional sheet, $-flags, column, row.
 REF = re.compile(
@@ -133,8 +134,9 @@ def _read(zf: zipfile.ZipFile, path: str, name: str) -> bytes:
         raise _bad(path, f"it has no {name}") from None
     except (zipfile.BadZipFile, OSError, EOFError, ValueError, zlib.error) as exc:
         raise _bad(path, f"{name} is corrupt ({exc})") from None
-    head = data[:2048].lower()
-    if b"<!doctype" in head or b"<!entity" in head:
+    # anywhere, not only at the top: a long comment may come before the DOCTYPE (25 ms for
+    # the 29 MB sheet of a 300-tooth workbook)
+    if _DOCTYPE.search(data):
         raise _bad(path, f"{name} declares a DOCTYPE or entities; refused")
     return data
 
