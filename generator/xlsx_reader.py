@@ -272,7 +272,11 @@ def read_book(path: str, only: set[str] | None = None) -> Book:
             if member not in zf.namelist():
                 continue  # a chartsheet or a dangling relationship: no cells
             data = _read(zf, path, member)
-            sheets[name] = _scan(path, name, data, strings, groups, by_key)
+            try:
+                sheets[name] = _scan(path, name, data, strings, groups, by_key)
+            except UnicodeDecodeError as exc:
+                raise _bad(path, f"{member} is not UTF-8 ({exc.reason} at byte {exc.start} "
+                                 "of a cell)") from None
     return Book(path=path, sheets=sheets, groups=groups, sheet_order=order)
 
 
@@ -328,10 +332,14 @@ def _scan(path: str, name: str, data: bytes, strings: list[str], groups: list[Gr
         if vtxt:
             i = len(cells)
             if t == b"n":
-                kind, value = NUMBER, float(vtxt)
+                try:
+                    kind, value = NUMBER, float(vtxt)
+                except ValueError:
+                    raise _bad(path, f"{name}!{letters.decode()}{r} holds {vtxt[:40]!r} "
+                                     "where a number belongs") from None
             elif t == b"s":
                 kind = TEXT
-                j = int(vtxt)
+                j = int(vtxt) if vtxt.isdigit() else len(strings)
                 text[i] = strings[j] if j < len(strings) else ""
             elif t == b"b":
                 kind = BOOL
