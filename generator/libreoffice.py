@@ -101,7 +101,7 @@ _PROFILE = """<?xml version="1.0" encoding="UTF-8"?>
 """
 _ITEM = ('<item oor:path="{path}"><prop oor:name="{name}" oor:op="fuse">'
          '<value>{value}</value></prop></item>')
-# 0 = always recalculate on load (1 = never, 2 = ask, and asking headless means never).
+# 0 = always recalculate on load; LibreOffice's default (1 = never; 2 = prompt) keeps cached values.
 _RECALC_ALWAYS = [("/org.openoffice.Office.Calc/Formula/Load", "OOXMLRecalcMode", "0"),
                   ("/org.openoffice.Office.Calc/Formula/Load", "ODFRecalcMode", "0")]
 _SAFE = [("/org.openoffice.Office.Common/Security/Scripting", "MacroSecurityLevel", "3"),
@@ -242,7 +242,7 @@ class Calc:
         self._profile = Path(tempfile.mkdtemp(prefix="gearsheet-lo-"))
         try:
             self._spawn(soffice, self._profile)
-            ready = self._receive(self.start_timeout, "start")
+            ready = self._await_start()
             if not ready.get("ok"):
                 raise LibreOfficeError(
                     f"LibreOffice did not start: {ready['error']['message']}{self._log_tail()}")
@@ -251,6 +251,21 @@ class Calc:
             self.close()
             raise
         self.start_seconds = time.perf_counter() - t0
+
+    def _await_start(self) -> dict[str, Any]:
+        """The client's first line, watching soffice meanwhile: if it dies (a broken install, a
+        bad profile) the client would otherwise keep trying to connect until the timeout."""
+        assert self._reader is not None and self._office is not None
+        deadline = time.monotonic() + self.start_timeout
+        while time.monotonic() < deadline:
+            line = self._reader.readline(0.25)
+            if line is not None:
+                self._reader.push_back(line)
+                return self._receive(0, "start")
+            if self._office.poll() is not None:
+                self._fail(f"soffice ({self.soffice}) exited with status "
+                           f"{self._office.returncode} before UNO connected")
+        self._fail(f"no UNO connection within {self.start_timeout:g} s")
 
     def _spawn(self, soffice: str, profile: Path) -> None:
         user = profile / "user"
@@ -534,6 +549,9 @@ class _LineReader:
         self.buffer = b""
         self.selector = selectors.DefaultSelector()
         self.selector.register(self.fd, selectors.EVENT_READ)
+
+    def push_back(self, line: bytes) -> None:
+        self.buffer = line + b"\n" + self.buffer
 
     def readline(self, timeout: float) -> bytes | None:
         """A line without its newline, b"" at end of stream, None on timeout."""

@@ -461,6 +461,16 @@ def test_stops_soffice_on_error_and_on_a_hang(tmp_path: Path) -> None:
             calc.call("version")
 
 
+def test_a_missing_or_dead_office_fails_fast_by_name(tmp_path: Path) -> None:
+    with pytest.raises(LibreOfficeError, match="'no-such-soffice' not found"):
+        Calc(soffice="no-such-soffice").start()
+    # `true` stands for an soffice that exits at once: no minute-long wait for UNO
+    t0 = time.perf_counter()
+    with pytest.raises(LibreOfficeError, match=r"soffice \(true\) exited with status 0"):
+        Calc(soffice="true").start()
+    assert time.perf_counter() - t0 < 10
+
+
 # -- command line ------------------------------------------------------------------------------
 
 def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
