@@ -28,7 +28,7 @@ from openpyxl.worksheet.datavalidation import DataValidation
 from PIL import Image
 
 from generator.errors import GearsheetError
-from generator.libreoffice import Calc, CellError, LibreOfficeError, split_ref
+from generator.libreoffice import Calc, CellError, LibreOfficeError, Workbook, split_ref
 
 pytestmark = pytest.mark.libreoffice
 
@@ -90,9 +90,9 @@ def check_chain(book_values: dict[str, object], a1: float, a2: float, a3: float)
             assert close(got, want), f"{ref}: LibreOffice {got!r}, Python {want!r}"
 
 
-def read_chain(book: object) -> dict[str, object]:
+def read_chain(book: Workbook) -> dict[str, object]:
     refs = list(expected_chain(1, 1, 1))
-    blocks = book.read_many(refs)  # type: ignore[attr-defined]
+    blocks = book.read_many(refs)
     return {ref: block[0][0] for ref, block in zip(refs, blocks, strict=True)}
 
 
