@@ -616,6 +616,7 @@ def run_eval(args: argparse.Namespace) -> int:
             rep.columns.append(ColumnResult("cut path", drawing.vertex_count, dev, tolerance,
                                             "the workbook's rows are too coarse for this "
                                             "tolerance"))
+            lines[-1] += "  FAIL: the workbook's rows are too coarse for this tolerance"
     verdict = "PASS" if rep.ok else ("FAIL (files written anyway: --force)" if args.force
                                       else "FAIL: no cut file written")
     lines.append(f"result: {verdict}")
