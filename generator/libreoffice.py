@@ -49,11 +49,11 @@ tests/test_libreoffice_driver.py; copy it into a test module or a conftest.py:
         with Calc() as c:
             yield c
 
-Measured here (2 cores): soffice start with a fresh profile 0.9-1.4 s; a synthetic workbook of the
-thesis's shape (80,003 formulas, 30 teeth x 400 rows) opens in 0.4-0.6 s, calculateAll 0.07 s,
-reading all 80,000 cells 0.6 s, save as .xlsx 0.4 s; stopping soffice 0.2-1.2 s.  So open a
-workbook once and try many inputs on it; ``set`` costs what LibreOffice's dependency tracking
-costs for that workbook.
+Measured here (2 cores, otherwise idle): soffice start with a fresh profile 0.9-1.4 s; a synthetic
+workbook of the thesis's shape (80,003 formulas, 30 teeth x 400 rows) opens in 0.4-0.6 s,
+calculateAll 0.07 s, reading all 80,000 cells (43,200 of them #N/A) 0.2-0.4 s, save as .xlsx
+0.4 s; stopping soffice 0.2-1.2 s.  So open a workbook once and try many inputs on it; ``set``
+costs what LibreOffice's dependency tracking costs for that workbook.
 """
 
 from __future__ import annotations
