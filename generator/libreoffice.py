@@ -15,7 +15,8 @@ How it works.  python3-uno is importable only by Debian's /usr/bin/python3, not 
 this module imports no UNO: it starts ``soffice --headless`` listening on a private pipe and runs
 generator/lo_uno_client.py under the system Python, which connects to it and answers JSON lines
 (one request, one answer).  soffice runs in its own process group and is always stopped on the
-way out (asked, then SIGTERM, then SIGKILL); the client also stops it when its stdin closes.
+way out (asked, then SIGTERM, then SIGKILL); if this process dies first, even by SIGKILL, the
+client (in a session of its own) sees its stdin end, stops soffice and removes the profile.
 Pipe names and profiles are unique per instance, so ``pytest -n 2`` runs two side by side.
 
 LibreOffice 7.4 facts this relies on (see also /work/shared/NOTES.md):
@@ -289,9 +290,13 @@ class Calc:
              f"--accept=pipe,name={pipe};urp;"],
             stdin=subprocess.DEVNULL, stdout=office_log, stderr=office_log, env=env,
             start_new_session=True)  # its own process group: stopped as one, oosplash and all
+        # The client gets a session of its own too: when the driver's process group is killed
+        # (Ctrl-C, a job's `kill -- -PGID`), it survives to see stdin end and stop soffice.
         self._client = subprocess.Popen(
-            [self.python, str(CLIENT), pipe, str(self.start_timeout)],
-            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=client_log)
+            [self.python, str(CLIENT), pipe, str(self.start_timeout), str(self._office.pid),
+             str(profile)],
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=client_log,
+            start_new_session=True)
         assert self._client.stdout is not None
         self._reader = _LineReader(self._client.stdout)
 

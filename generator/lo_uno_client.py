@@ -6,9 +6,11 @@ answer per line on stdout.  The script connects to an soffice that the driver ha
 with ``--accept=pipe,name=PIPE;urp;`` and keeps the documents it opened until told to close them,
 so a test can open a workbook once and set/recalculate/read it many times.
 
-    usage: lo_uno_client.py PIPE CONNECT_TIMEOUT_SECONDS
+    usage: lo_uno_client.py PIPE CONNECT_TIMEOUT_SECONDS SOFFICE_PGID PROFILE_DIR
 
-The first line it writes says whether the connection was made.  Every answer is
+The first line it writes says whether the connection was made.  If stdin ends without a
+"quit" (the driver was killed), the script stops soffice's process group and removes the profile:
+soffice runs in a session of its own, so nothing else would.  Every answer is
 ``{"ok": true, "result": ...}`` or ``{"ok": false, "error": {"kind": ..., "message": ...}}``;
 ``kind`` is ``bad_input`` (a sheet, cell or path the caller named is wrong; then ``field``,
 ``value`` and ``allowed`` say which) or ``failed`` (LibreOffice could not do it).  Tracebacks go
@@ -23,8 +25,11 @@ import contextlib
 import csv
 import json
 import os
+import shutil
+import signal
 import sys
 import tempfile
+import threading
 import time
 import traceback
 from typing import Any
@@ -474,43 +479,87 @@ def answer(out: Any, payload: dict[str, Any]) -> None:
     out.flush()
 
 
+def office_gone(pgid: int, timeout: float) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(pgid, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def orphaned(session: Session | None, pgid: int, profile: str) -> None:
+    """The driver went away without saying quit (killed, or its process group was): stop soffice
+    here, since it runs in a session of its own and nothing else would, then drop its profile.
+    The polite way first, in a thread in case soffice hangs; then SIGTERM, then SIGKILL."""
+    if session is not None:
+        threading.Thread(target=session.quit, daemon=True).start()
+    for sig in (None, signal.SIGTERM, signal.SIGKILL):
+        if sig is not None:
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.killpg(pgid, sig)
+        if office_gone(pgid, 10 if sig is None else 5):
+            break
+    shutil.rmtree(profile, ignore_errors=True)
+
+
+def handle(session: Session, line: str) -> tuple[dict[str, Any], bool]:
+    """One request: its answer, and whether it was "quit"."""
+    try:
+        request = json.loads(line)
+        op = request["op"]
+        if op == "quit":
+            session.quit()
+            return {"ok": True, "result": None}, True
+        handler = getattr(session, f"op_{op}", None)
+        if handler is None:
+            raise BadInputError("op", op, "open, close, set, calculate, read, protection, "
+                                "save, export_pdf, version, quit")
+        return {"ok": True, "result": handler(request.get("args", {}))}, False
+    except BadInputError as exc:
+        return {"ok": False, "error": {
+            "kind": "bad_input", "message": str(exc), "field": exc.field,
+            "value": str(exc.value), "allowed": exc.allowed, "reason": exc.reason}}, False
+    except Exception as exc:
+        traceback.print_exc()
+        message = getattr(exc, "Message", "") or str(exc) or type(exc).__name__
+        return {"ok": False, "error": {
+            "kind": "failed", "message": f"{type(exc).__name__}: {message}"}}, False
+
+
 def main() -> int:
     # The protocol owns the real stdout; anything else printed goes to the log (stderr).
     out = sys.stdout
     sys.stdout = sys.stderr
-    pipe, timeout = sys.argv[1], float(sys.argv[2])
+    pipe, timeout, office_pgid, profile = sys.argv[1], float(sys.argv[2]), int(sys.argv[3]), \
+        sys.argv[4]
+    session: Session | None = None
     try:
         session = Session(*connect(pipe, timeout))
-        answer(out, {"ok": True, "result": session.op_version({})})
+        ready: dict[str, Any] = {"ok": True, "result": session.op_version({})}
     except Exception as exc:
         traceback.print_exc()
-        answer(out, {"ok": False, "error": {"kind": "failed", "message": str(exc)}})
+        ready = {"ok": False, "error": {"kind": "failed", "message": str(exc)}}
+    try:
+        answer(out, ready)
+    except OSError:  # the driver died while soffice was starting
+        orphaned(session, office_pgid, profile)
         return 1
+    if session is None:
+        return 1  # the driver has the answer and stops soffice itself
     for line in sys.stdin:
         if not line.strip():
             continue
+        reply, done = handle(session, line)
         try:
-            request = json.loads(line)
-            op = request["op"]
-            if op == "quit":
-                session.quit()
-                answer(out, {"ok": True, "result": None})
-                return 0
-            handler = getattr(session, f"op_{op}", None)
-            if handler is None:
-                raise BadInputError("op", op, "open, close, set, calculate, read, protection, "
-                               "save, export_pdf, version, quit")
-            answer(out, {"ok": True, "result": handler(request.get("args", {}))})
-        except BadInputError as exc:
-            answer(out, {"ok": False, "error": {
-                "kind": "bad_input", "message": str(exc), "field": exc.field,
-                "value": str(exc.value), "allowed": exc.allowed, "reason": exc.reason}})
-        except Exception as exc:
-            traceback.print_exc()
-            message = getattr(exc, "Message", "") or str(exc) or type(exc).__name__
-            answer(out, {"ok": False, "error": {
-                "kind": "failed", "message": f"{type(exc).__name__}: {message}"}})
-    session.quit()
+            answer(out, reply)
+        except OSError:  # the driver is gone
+            break
+        if done:
+            return 0
+    orphaned(session, office_pgid, profile)
     return 0
 
 

@@ -461,6 +461,38 @@ def test_stops_soffice_on_error_and_on_a_hang(tmp_path: Path) -> None:
             calc.call("version")
 
 
+@pytest.mark.slow
+def test_soffice_does_not_outlive_a_killed_driver(tmp_path: Path) -> None:
+    # A test process killed with its whole process group (Ctrl-C, `kill -- -PGID`, SIGKILL)
+    # never reaches close(); soffice, in a session of its own, must still go, and its profile.
+    script = ("import sys, time\n"
+              "from generator.libreoffice import Calc\n"
+              "c = Calc()\n"
+              "c.start()\n"
+              "print(c._office.pid, c._profile, flush=True)\n"
+              "time.sleep(600)\n")
+    driver = subprocess.Popen([sys.executable, "-c", script], cwd=REPO, stdout=subprocess.PIPE,
+                              text=True, start_new_session=True)
+    assert driver.stdout is not None
+    pid, profile = driver.stdout.readline().split()
+    os.killpg(driver.pid, 9)
+    driver.wait()
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(int(pid), 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.1)
+    else:
+        os.killpg(int(pid), 9)
+        pytest.fail("soffice outlived the killed driver by 30 s")
+    deadline = time.monotonic() + 5
+    while Path(profile).exists() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not Path(profile).exists()
+
+
 def test_a_missing_or_dead_office_fails_fast_by_name(tmp_path: Path) -> None:
     with pytest.raises(LibreOfficeError, match="'no-such-soffice' not found"):
         Calc(soffice="no-such-soffice").start()
