@@ -256,7 +256,10 @@ def _scatter(series: list[Series], size_cm: float = 15) -> ScatterChart:
         axis.crosses = "min"
     chart.width = size_cm
     chart.height = size_cm
-    chart.plot_area.layout = ChartLayout(manualLayout=ManualLayout(
+    # chart.layout, not chart.plot_area.layout: openpyxl writes the former into the plot area
+    # and overwrites the latter with it (None), which left LibreOffice to size the plot area by
+    # its tick labels (x 2.9 % shorter than y for the 12-tooth default gear).
+    chart.layout = ChartLayout(manualLayout=ManualLayout(
         layoutTarget="inner", xMode="edge", yMode="edge", x=0.13, y=0.1, w=0.8, h=0.8))
     return chart
 
