@@ -51,6 +51,9 @@ NEVER_EXECUTE = 0
 NO_UPDATE = 0
 # com.sun.star.sheet.CellFlags: everything a cell can hold.
 ALL_CONTENT = 1 | 2 | 4 | 8 | 16 | 32 | 64 | 128 | 256 | 512
+# VALUE | DATETIME | STRING | FORMULA: what Calc's Delete key removes.  Clearing HARDATTR too
+# would drop the cell's data validation (and formats) along with its value.
+TYPED_CONTENT = 1 | 2 | 4 | 16
 FILTERS = {"xlsx": "Calc MS Excel 2007 XML", "ods": "calc8", "pdf": "calc_pdf_Export"}
 # A page one metre square (1/100 mm) on which Calc lays out the sheet to be measured.
 MEASURING_PAGE = 100000
@@ -165,7 +168,7 @@ class Session:
                 raise BadInputError(f"{sheet_name}!{ref}", ref, "a single cell")
             cell = cell.getCellByPosition(0, 0)
             if value is None:
-                cell.clearContents(ALL_CONTENT)
+                cell.clearContents(TYPED_CONTENT)
             elif isinstance(value, (int, float)):
                 cell.setValue(float(value))
             elif isinstance(value, str) and value.startswith("=") and len(value) > 1:
