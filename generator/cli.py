@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from typing import Any, NoReturn
 
 from .errors import GearsheetError
-from .params import CLI_NAMES, DEFAULT_TOLERANCE, GearParams
+from .params import CLI_NAMES, DEFAULT_TOLERANCE, TEETH_MAX, GearParams
 from .units import Units, module_to_diametral_pitch
 
 EXIT_BAD_INPUT = 2
@@ -164,7 +164,8 @@ def cmd_gear(args: argparse.Namespace) -> int:
     extensions = [*DRAWING_FORMATS, ".xlsx"]
     paths = check_paths(args.output, extensions)
     opts = write_options(args, params)
-    max_teeth = number("--max-teeth", args.max_teeth, "a whole number")
+    max_teeth = number("--max-teeth", args.max_teeth,
+                       f"a whole number from {params.n} (the gear's teeth) to {TEETH_MAX}")
     jobs, lines, warnings = report.gear_jobs(params, paths, opts, max_teeth)
     write_all(jobs)
     # only once the files are written: a refused write must leave one line on stderr

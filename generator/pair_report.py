@@ -42,7 +42,7 @@ from .pair import (
     pair_of,
 )
 from .pair_picture import MeshPicture, write_gif, write_png
-from .params import GearParams
+from .params import TEETH_MAX, GearParams
 from .plotter import plotter
 from .report import drawing_render, summary
 from .writers import DRAWING_FORMATS, WriteOptions
@@ -96,8 +96,11 @@ def _workbook_teeth(p1: GearParams, p2: GearParams, args: argparse.Namespace) ->
     """Tooth column sets for the workbook: enough for the larger gear (as ``gear`` decides)."""
     from .workbook import check_max_teeth
 
-    max_teeth = number("--max-teeth", args.max_teeth, "a whole number")
-    return max(check_max_teeth(p1, max_teeth), check_max_teeth(p2, max_teeth))
+    # checked against the larger gear only, so a refusal states the range that is allowed
+    larger = p2 if p2.n > p1.n else p1
+    max_teeth = number("--max-teeth", args.max_teeth,
+                       f"a whole number from {larger.n} (the gear's teeth) to {TEETH_MAX}")
+    return check_max_teeth(larger, max_teeth)
 
 
 # ---- the cut file -------------------------------------------------------------------------------
