@@ -15,13 +15,13 @@ than starting the program.
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import struct
 import subprocess
 import sys
 import tempfile
-import time
 import zipfile
 import zlib
 from collections.abc import Callable
@@ -57,20 +57,43 @@ class Run:
     peak_kb: int  # the child's ru_maxrss
 
 
+# The command is run as the grandchild of a small interpreter: a child's ru_maxrss counts the
+# RSS it was forked with (Linux keeps the old memory's high-water mark across exec), which from
+# a pytest worker that evaluated workbooks in-process would be hundreds of MB.
+_WRAPPER = r"""
+import json, os, sys, time
+out = int(sys.argv[1])
+start = time.monotonic()
+pid = os.fork()
+if pid == 0:
+    os.close(out)
+    try:
+        os.execv(sys.argv[2], sys.argv[2:])
+    finally:
+        os._exit(127)
+_, status, usage = os.wait4(pid, 0)
+os.write(out, json.dumps([os.waitstatus_to_exitcode(status), time.monotonic() - start,
+                          usage.ru_maxrss]).encode())
+"""
+
+
 def eval_measured(*args: str | os.PathLike[str]) -> Run:
-    """``python -m generator eval ARGS`` in its own process; its time and peak RSS from wait4
-    (the process is reaped here, not by Popen, so the usage is this child's alone)."""
+    """``python -m generator eval ARGS`` in its own process, with its wall time and its own
+    peak RSS (wait4)."""
+    r, w = os.pipe()
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
-        start = time.perf_counter()
-        proc = subprocess.Popen([sys.executable, "-m", "generator", "eval", *map(str, args)],
-                                cwd=REPO, stdout=out, stderr=err, stdin=subprocess.DEVNULL)
-        _, status, usage = os.wait4(proc.pid, 0)
-        seconds = time.perf_counter() - start
-        proc.returncode = os.waitstatus_to_exitcode(status)
+        proc = subprocess.Popen(
+            [sys.executable, "-S", "-c", _WRAPPER, str(w), sys.executable, "-m", "generator",
+             "eval", *map(str, args)],
+            cwd=REPO, stdout=out, stderr=err, stdin=subprocess.DEVNULL, pass_fds=(w,))
+        os.close(w)
+        with os.fdopen(r, "rb") as result:
+            raw = result.read()
+        proc.wait(timeout=120)
+        code, seconds, peak_kb = json.loads(raw)
         out.seek(0)
         err.seek(0)
-        return Run(proc.returncode, out.read().decode(), err.read().decode(), seconds,
-                   usage.ru_maxrss)
+        return Run(code, out.read().decode(), err.read().decode(), seconds, peak_kb)
 
 
 def refused(path: Path, out_dir: Path, *named: str) -> Run:
