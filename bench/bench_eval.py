@@ -1,0 +1,269 @@
+"""``gearsheet eval`` (issue 4) against the programs a user could use instead, side by side in one
+run, on the workbooks bench_workbook.py generates (Nmax = 30, 100, 300; Figure 4-1 in an Nmax file
+and a gear with N = Nmax).
+
+- eval: the whole process ``gearsheet eval gear.xlsx -o gear.plt`` (read, recalculate every
+  formula, check against numpy, check formulas and cached values, cut), wall time and its own
+  peak RSS (os.wait4); and the same steps in this process, timed one by one.
+- LibreOffice headless through generator.libreoffice: open + calculateAll + save as .xlsx,
+  once including the start of soffice (a fresh Calc(): its profile, soffice, the UNO client)
+  and then in a running soffice; its peak RSS is soffice.bin's VmHWM.  The copy it saves
+  (LibreOffice's cached values and formula markup) is then evaluated too.
+- formulas' ExcelModel (``--engine model``, the naive baseline): on a 4-tooth, 20-row workbook,
+  and on the 30-tooth one with a limit of MODEL_LIMIT seconds and MODEL_MEMORY address space;
+  /work/shared/NOTES.md measured 316 s and 6.7 GB just to load the 30-tooth one, so it is
+  expected not to finish and is reported as such.
+- numpy alone: generator.columns for the same inputs (every cell of the layout), in-process,
+  its time and tracemalloc peak.
+
+Goals (issue 4): 30 teeth under 1.5 s wall and 400 MB, faster than LibreOffice; 300 teeth under
+10 s and 1 GB.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import sys
+import tempfile
+import time
+import tracemalloc
+from collections.abc import Callable
+from pathlib import Path
+
+from bench_workbook import SIZES, Gear, Measured, command, gears, generate, measure, median
+
+from generator.columns import base_columns, derived_values, outline_columns, tooth_columns
+from generator.engine import evaluate
+from generator.evaluate import Sheetful, assemble, compare, locate, read_inputs
+from generator.gear import drawing_deviation
+from generator.geometry import build
+from generator.layout import load_layout
+from generator.params import GearParams
+from generator.workbook import write_workbook
+from generator.xlsx_reader import read_book
+
+TITLE = "eval: gearsheet eval vs LibreOffice vs formulas' ExcelModel vs numpy alone"
+
+REPEAT = 3
+LO_REPEAT = {30: 3, 100: 3, 300: 1}
+MODEL_LIMIT = 90.0  # seconds for the 30-tooth ExcelModel run (it needs 400+ s: NOTES.md)
+MODEL_SMALL_LIMIT = 120.0  # it takes ~16 s
+MODEL_MEMORY = 8 << 30  # RLIMIT_AS of the ExcelModel process: the machine is shared
+GOALS = {30: (1.5, 400.0), 300: (10.0, 1000.0)}  # seconds, MB
+
+
+def median_time(fn: Callable[[], object], repeat: int = REPEAT) -> float:
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def eval_argv(path: Path, out: Path, *extra: str) -> list[str]:
+    return [*command(), "eval", str(path), "-o", str(out), "--quiet", *extra]
+
+
+def eval_process(path: Path, out: Path, repeat: int = REPEAT) -> Measured:
+    measure(eval_argv(path, out))  # warm the file cache
+    return median([measure(eval_argv(path, out)) for _ in range(repeat)])
+
+
+def eval_phases(path: Path, repeat: int = 1) -> dict[str, float]:
+    """The command's steps in this process (imports already paid): read, recalculate, the
+    checks, the cut path with its measured deviation."""
+    out: dict[str, list[float]] = {"read": [], "recalc": [], "check": [], "cut": []}
+    layout = load_layout()
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        book = read_book(str(path))
+        t1 = time.perf_counter()
+        vals = Sheetful(evaluate(book).grids)
+        t2 = time.perf_counter()
+        lay, plan = locate(book, layout)
+        params = read_inputs(vals, lay, plan.nmax, 0.001)
+        g = build(params)
+        rep = compare(vals, book, g, lay, plan)
+        assert rep.ok, rep.formula_problems[:3]
+        t3 = time.perf_counter()
+        drawing_deviation(assemble(vals, g, lay, plan))
+        t4 = time.perf_counter()
+        for key, dt in zip(out, (t1 - t0, t2 - t1, t3 - t2, t4 - t3), strict=True):
+            out[key].append(dt)
+    return {k: statistics.median(v) for k, v in out.items()}
+
+
+def numpy_alone(g: Gear) -> tuple[float, float]:
+    """Every cell of the layout from the numpy model: seconds, tracemalloc peak MB."""
+    layout = load_layout()
+    params = GearParams(g.teeth, g.pitch, g.angle, g.shaft)
+
+    def model() -> None:
+        gear = build(params)
+        base = base_columns(gear, layout)
+        tooth_columns(gear, layout, g.nmax, base)
+        outline_columns(gear, layout, g.nmax, base)
+        derived_values(gear, layout)
+
+    model()
+    seconds = median_time(model)
+    tracemalloc.start()
+    model()
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    return seconds, peak / 2**20
+
+
+# ---- LibreOffice ---------------------------------------------------------------------------
+
+def _office_peak_mb(calc: object) -> float:
+    """Largest VmHWM (peak resident set) among the processes of soffice's process group
+    (soffice.bin; the oosplash launcher is small)."""
+    office = getattr(calc, "_office", None)
+    if office is None:
+        return float("nan")
+    peak = 0
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            stat = Path(f"/proc/{pid}/stat").read_text()
+            pgrp = int(stat.rsplit(")", 1)[1].split()[2])
+            if pgrp != office.pid:
+                continue
+            for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+                if line.startswith("VmHWM:"):
+                    peak = max(peak, int(line.split()[1]))
+        except (OSError, ValueError, IndexError):
+            continue
+    return peak / 1024
+
+
+def libreoffice(path: Path, saved: Path, repeat: int) -> tuple[float, float, float, float]:
+    """(open+recalc+save including soffice's start, the same in a running soffice (median),
+    soffice's start alone, soffice.bin's peak RSS MB)."""
+    from generator.libreoffice import Calc
+
+    t0 = time.perf_counter()
+    with Calc() as calc:
+        with calc.open(path) as book:
+            book.calculate()
+            book.save_as(saved)
+        cold = time.perf_counter() - t0
+        start = calc.start_seconds
+        warm = []
+        for _ in range(repeat):
+            t1 = time.perf_counter()
+            with calc.open(path) as book:
+                book.calculate()
+                book.save_as(saved)
+            warm.append(time.perf_counter() - t1)
+        peak = _office_peak_mb(calc)
+    return cold, statistics.median(warm), start, peak
+
+
+# ---- formulas' ExcelModel --------------------------------------------------------------------
+
+def excel_model(path: Path, out: Path, limit: float, *extra: str) -> Measured:
+    """``gearsheet eval --engine model`` under a time limit and an address-space limit."""
+    return measure(eval_argv(path, out, "--engine", "model", *extra), limit=limit,
+                   memory=MODEL_MEMORY)
+
+
+def _model_cell(m: Measured, limit: float) -> str:
+    if not m.finished:
+        return f"not finished in {limit:g} s (killed; {m.peak_mb:,.0f} MB by then)"
+    if m.returncode != 0:
+        return f"failed, exit {m.returncode} after {m.seconds:.1f} s ({m.peak_mb:,.0f} MB)"
+    return f"{m.seconds:.1f} s, {m.peak_mb:,.0f} MB"
+
+
+# ---- the tables ----------------------------------------------------------------------------
+
+def run() -> list[str]:
+    lines: list[str] = []
+    with tempfile.TemporaryDirectory() as tmp_name:
+        tmp = Path(tmp_name)
+        out = tmp / "gear.plt"
+        books: list[tuple[Gear, Path]] = []
+        for nmax in SIZES:
+            for g in gears(nmax):
+                path = tmp / f"{g.teeth}-{nmax}.xlsx"
+                generate(g, path, repeat=1)
+                books.append((g, path))
+
+        evals = {path: eval_process(path, out) for _, path in books}
+        phases = {path: eval_phases(path) for _, path in books}
+        nump = {path: numpy_alone(g) for g, path in books}
+
+        head = (f"{'Nmax':>4}  {'gear':22} {'eval':>7} {'peak RSS':>9} | {'read':>6} "
+                f"{'recalc':>6} {'check':>6} {'cut':>6} (in-process, one run, s) | goal")
+        lines += ["gearsheet eval, whole process with -o gear.plt (median of "
+                  f"{REPEAT}, after one warm-up run):", head, "-" * len(head)]
+        for g, path in books:
+            m, ph = evals[path], phases[path]
+            goal = GOALS.get(g.nmax)
+            verdict = ""
+            if goal is not None:
+                ok = m.seconds < goal[0] and m.peak_mb < goal[1]
+                verdict = f"< {goal[0]:g} s and < {goal[1]:g} MB: {'ok' if ok else 'MISSED'}"
+            lines.append(f"{g.nmax:>4}  {g.label:22} {m.seconds:6.2f}s {m.peak_mb:6.0f} MB | "
+                         f"{ph['read']:6.2f} {ph['recalc']:6.2f} {ph['check']:6.2f} "
+                         f"{ph['cut']:6.2f} | {verdict}")
+
+        lines.append("")
+        head = (f"{'Nmax':>4}  {'gear':22} {'LO+start':>8} {'LO':>7} {'start':>6} "
+                f"{'soffice':>8} | {'LO+start/eval':>13} {'LO/eval':>7} | {'eval LO copy':>12}")
+        lines += ["LibreOffice headless, open + calculateAll + save .xlsx (generator.libreoffice;"
+                  " soffice.bin peak RSS), and eval of the copy LibreOffice saved:",
+                  head, "-" * len(head)]
+        for g, path in books:
+            saved = path.with_name(path.stem + "-lo.xlsx")
+            cold, warm, start, peak = libreoffice(path, saved, LO_REPEAT[g.nmax])
+            lo_eval = median([measure(eval_argv(saved, out))])
+            e = evals[path].seconds
+            faster = "eval faster" if e < warm else "LO faster"
+            lines.append(f"{g.nmax:>4}  {g.label:22} {cold:7.2f}s {warm:6.2f}s {start:5.2f}s "
+                         f"{peak:5.0f} MB | {cold / e:12.1f}x {warm / e:6.1f}x | "
+                         f"{lo_eval.seconds:6.2f}s {lo_eval.peak_mb:4.0f} MB  ({faster})")
+        reps = ", ".join(f"{n} at Nmax {k}" for k, n in LO_REPEAT.items())
+        lines.append(f"LO: median of opens in one running soffice ({reps}); LO+start: one fresh "
+                     "Calc() from its start to the saved file (shutdown not counted);")
+        lines.append("eval LO copy: one run of the whole process on the file LibreOffice saved")
+
+        lines.append("")
+        lines.append("formulas' ExcelModel (gearsheet eval --engine model), limit "
+                     f"{MODEL_SMALL_LIMIT:g} s / {MODEL_LIMIT:g} s, address space "
+                     f"{MODEL_MEMORY >> 30} GB:")
+        small = tmp / "small.xlsx"
+        with open(small, "wb") as f:
+            write_workbook(f, params=GearParams(4, 4, 20, 0.0), max_teeth=4, rows=20)
+        coarse = ("--tolerance", "0.002")  # 20 rows cannot follow the involute to 0.001 in
+        columns_small = median([measure(eval_argv(small, out, *coarse)) for _ in range(REPEAT)])
+        model_small = excel_model(small, out, MODEL_SMALL_LIMIT, *coarse)
+        lines.append(f"  4T, Nmax 4, 20 rows (2,555 formulas): ExcelModel "
+                     f"{_model_cell(model_small, MODEL_SMALL_LIMIT)}; default engine "
+                     f"{columns_small.seconds:.2f} s, {columns_small.peak_mb:.0f} MB; ratio "
+                     f"{model_small.seconds / columns_small.seconds:.0f}x"
+                     + ("" if model_small.finished else " (at least)"))
+        g30, p30 = books[0]
+        model_30 = excel_model(p30, out, MODEL_LIMIT)
+        e30 = evals[p30].seconds
+        lines.append(f"  {g30.label}, Nmax 30: ExcelModel {_model_cell(model_30, MODEL_LIMIT)};"
+                     f" default engine {e30:.2f} s; ratio "
+                     f"{'>' if not model_30.finished else ''}{model_30.seconds / e30:.0f}x")
+
+        lines.append("")
+        head = f"{'Nmax':>4}  {'gear':22} {'numpy':>8} {'peak':>8} | {'eval/numpy':>10}"
+        lines += ["numpy alone (generator.columns: every cell of the layout, in-process, "
+                  "tracemalloc peak):", head, "-" * len(head)]
+        for g, path in books:
+            secs, peak = nump[path]
+            lines.append(f"{g.nmax:>4}  {g.label:22} {secs * 1000:6.1f}ms {peak:5.1f} MB | "
+                         f"{evals[path].seconds / secs:9.0f}x")
+    return lines
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    print("\n".join(run()))
