@@ -219,7 +219,7 @@ def lo_saved(calc, default_book: Path) -> Path:
     """The default workbook opened in LibreOffice, its inputs typed in as a user would, every
     formula recalculated, saved as .xlsx: the file carries LibreOffice's values and formulas."""
     path = default_book.with_name("lo-saved.xlsx")
-    with calc.open(default_book) as book:  # type: ignore[attr-defined]
+    with calc.open(default_book) as book:
         book.set({"Gear!C4": LO_GEAR.teeth, "Gear!C2": LO_GEAR.phi_deg,
                   "Gear!C5": LO_GEAR.shaft})
         book.calculate()
@@ -251,7 +251,9 @@ def test_libreoffice_saved_file_passes_the_three_way_check(gearsheet, lo_saved: 
     # eval's own check against numpy, for the inputs LibreOffice put there
     assert (rep.teeth, rep.angle, rep.shaft) == (s.teeth, s.phi_deg, s.shaft)
     assert all(state == "ok" for _, _, state in rep.columns.values())
-    formula_cells = int(re.search(r"all (\d+)", rep.formulas[0]).group(1))  # type: ignore
+    counted = re.search(r"all (\d+)", rep.formulas[0])
+    assert counted, rep.formulas
+    formula_cells = int(counted.group(1))
     m = re.fullmatch(r"  cached values: all (\d+) agree with the recalculation", rep.cached[0])
     assert m, rep.cached
     assert int(m.group(1)) >= formula_cells > 60000  # every formula cell had a cached value
@@ -557,7 +559,9 @@ def test_rows_too_coarse_for_the_tolerance_is_named(gearsheet, tmp_path: Path,
     rep = refused_check(run_eval(gearsheet, path, out_dir), out_dir)
     assert all(state == "ok" for _, _, state in rep.columns.values())
     line = next(x for x in rep.text.splitlines() if x.startswith("  cut path from the cells"))
-    dev = float(re.search(r"deviation ([\d.]+) in", line).group(1))  # type: ignore[union-attr]
+    found = re.search(r"deviation ([\d.]+) in", line)
+    assert found, line
+    dev = float(found.group(1))
     assert dev > 0.001 and "FAIL" in line and "too coarse" in line, line
     proc = run_eval(gearsheet, path, out_dir, "--tolerance", "0.002")
     assert proc.returncode == 0 and parse(proc.stdout).result == "PASS"
