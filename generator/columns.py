@@ -127,17 +127,17 @@ def tooth_columns(g: Gear, layout: Layout, nmax: int, base: dict[str, Array] | N
 
 def outline_columns(g: Gear, layout: Layout, nmax: int, base: dict[str, Array] | None = None
                     ) -> dict[str, Array]:
-    """The chart's assembled outline: per tooth T1 down its rows, T2 reversed, then C."""
+    """The outline sheet: tooth 0's profile (X2+L down its rows, X4 reversed, PCX) and the
+    outline, that profile turned by n*S for every tooth column set."""
     base = base_columns(g, layout) if base is None else base
     m = layout.rows
     profile = np.stack([np.concatenate([base["X2pL"], base["X4"][::-1], base["PCX"]]),
                         np.concatenate([base["Y2pL"], base["Y4"][::-1], base["PCY"]])], axis=-1)
     n_idx = np.repeat(np.arange(nmax), 3 * m)
     j_idx = np.tile(np.arange(3 * m), nmax)
-    part, k = np.divmod(j_idx, m)
     turned = rotate(profile[j_idx], g.S * n_idx.astype(float))
     xy = np.where((n_idx < g.N)[:, None], turned, profile[0])
-    return {"o_tooth": n_idx.astype(float),
-            "o_row": np.where(part == 1, m - k, k + 1).astype(float),
-            "o_col": (6 * n_idx + 1 + 2 * part).astype(float),
-            "o_x": xy[:, 0], "o_y": xy[:, 1]}
+    return {"o_tooth": n_idx.astype(float), "o_point": j_idx.astype(float),
+            "o_x": xy[:, 0], "o_y": xy[:, 1],
+            "p_point": np.arange(3 * m, dtype=float), "p_x": profile[:, 0],
+            "p_y": profile[:, 1]}

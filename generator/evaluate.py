@@ -27,7 +27,14 @@ from .engine import BLANK_TEXT, Grid, build_grids, evaluate
 from .errors import GearsheetError
 from .gear import drawing_deviation, sampling_budget
 from .geometry import Array, Gear, build, rotate
-from .layout import Layout, SheetPlan, col_letter, load_layout, split_addr
+from .layout import (
+    Layout,
+    SheetPlan,
+    col_letter,
+    load_layout,
+    outline_sheet_columns,
+    split_addr,
+)
 from .params import GearParams
 from .sampling import deviation
 from .xlsx_reader import EMPTY, NUMBER, TEXT, Book, r1c1_key, read_book
@@ -203,8 +210,9 @@ def _expected_cells(g: Gear, lay: Layout, plan: SheetPlan
             key = f"{tc.key}{n}"
             out.append((tc.header.format(n=n), lay.sheet, plan.col[key], plan.r0, teeth[key]))
     outline = outline_columns(g, lay, plan.nmax, base)
-    for i, oc in enumerate(lay.outline_columns):
-        out.append((f"{lay.outline_sheet}: {oc.header}", lay.outline_sheet, i + 1, 2,
+    where = outline_sheet_columns(lay)
+    for oc in lay.outline_columns + lay.profile_columns:
+        out.append((f"{lay.outline_sheet}: {oc.header}", lay.outline_sheet, where[oc.key], 2,
                     outline[oc.key]))
     return out
 
@@ -319,10 +327,11 @@ def _check_formulas(book: Book, grids: dict[str, Grid], lay: Layout, plan: Sheet
             c = plan.col[f"{tc.key}{n}"]
             blocks.append((lay.sheet, rows, c, plan.template(tc.formula, c).format(
                 r=plan.r0, q=plan.r0 - 1)))
-    orows = np.arange(2, 2 + plan.outline_length)
-    for i, oc in enumerate(lay.outline_columns):
+    ocol = outline_sheet_columns(lay)
+    for oc, n in [(c, plan.outline_length) for c in lay.outline_columns] + \
+            [(c, plan.profile_length) for c in lay.profile_columns]:
         if oc.formula:
-            blocks.append((lay.outline_sheet, orows, i + 1,
+            blocks.append((lay.outline_sheet, np.arange(2, 2 + n), ocol[oc.key],
                            outline_template(lay, plan, oc.formula).format(r=2, q=1)))
     for sheet, rows, c, text in blocks:
         want = gid_of.get((sheet, r1c1_key(text.lstrip("="), int(rows[0]), c)), -2)

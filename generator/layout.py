@@ -112,6 +112,7 @@ class Layout:
     columns: tuple[Column, ...]
     tooth_columns: tuple[Column, ...]
     outline_columns: tuple[Column, ...]
+    profile_columns: tuple[Column, ...]
     status: dict[str, str]
     frame: dict[str, Any]
     names: dict[str, str] = field(default_factory=dict)
@@ -155,6 +156,10 @@ class SheetPlan:
     @property
     def outline_length(self) -> int:
         return self.nmax * 3 * self.layout.rows
+
+    @property
+    def profile_length(self) -> int:
+        return 3 * self.layout.rows
 
     def letter(self, key: str) -> str:
         return col_letter(self.col[key])
@@ -229,27 +234,34 @@ def status_formula(lay: Layout, nmax: int) -> str:
     )
 
 
-def outline_index(rows: int, i: int) -> tuple[int, int, int]:
-    """Outline row i -> (tooth n, row in the tooth block, X column in the tooth block), 1-based
-    within the block: T1 rows top down, T2 rows bottom up, then C rows top down."""
-    n, j = divmod(i, 3 * rows)
-    part, k = divmod(j, rows)
-    row = rows - k if part == 1 else k + 1
-    return n, row, 6 * n + 1 + 2 * part
+def outline_index(rows: int, i: int) -> tuple[int, int]:
+    """Outline row i -> (tooth n, profile point j)."""
+    return divmod(i, 3 * rows)
+
+
+def outline_sheet_columns(lay: Layout) -> dict[str, int]:
+    """1-based columns of the outline sheet: the outline, a blank column, the profile."""
+    cols = {oc.key: i + 1 for i, oc in enumerate(lay.outline_columns)}
+    first = len(lay.outline_columns) + 2
+    cols.update({pc.key: first + i for i, pc in enumerate(lay.profile_columns)})
+    return cols
 
 
 def outline_template(lay: Layout, plan: SheetPlan, pattern: str) -> str:
-    """Outline formulas live on their own sheet: named cells and the tooth block are the Gear
-    sheet's, {col:...} are this sheet's columns A, B, C, D."""
-    local = {oc.key: i + 1 for i, oc in enumerate(lay.outline_columns)}
+    """Formulas of the outline sheet: named cells and {range:key} columns are the gear sheet's,
+    {col:key} this sheet's columns on this row, {profile:key} this sheet's profile columns."""
+    local = outline_sheet_columns(lay)
     sheet = f"'{lay.sheet}'!"
 
     def sub(m: re.Match[str]) -> str:
         kind, name = m.group(1), m.group(2)
         if kind == "col:":
             return f"${col_letter(local[name])}{{r}}"
-        if name == "teeth":
-            return sheet + plan.teeth_range()
+        if kind == "range:":
+            return sheet + plan.column_range(name)
+        if kind == "profile:":
+            letter = col_letter(local[name])
+            return f"${letter}$2:${letter}${1 + plan.profile_length}"
         if name == "rows":
             return str(lay.rows)
         return sheet + abs_addr(lay.cell_of(name))
@@ -298,6 +310,7 @@ def load_layout() -> Layout:
         columns=_columns(data["columns"]),
         tooth_columns=_columns(data["tooth_columns"]),
         outline_columns=_columns(data["outline_columns"]),
+        profile_columns=_columns(data["profile_columns"]),
         status=data["status"],
         frame=data["frame"],
         names=names,

@@ -41,6 +41,7 @@ from .layout import (
     col_letter,
     load_layout,
     outline_index,
+    outline_sheet_columns,
     outline_template,
     rel_addr,
     render_scalar,
@@ -178,18 +179,26 @@ def _data_cells(lay: Layout, plan: SheetPlan) -> Iterator[list[Any]]:
 
 
 def _outline_rows(lay: Layout, plan: SheetPlan) -> Iterator[list[Any]]:
-    cols = lay.outline_columns
-    tmpl = {oc.key: outline_template(lay, plan, oc.formula) for oc in cols if oc.formula}
-    yield [oc.header for oc in cols]
-    for i in range(plan.outline_length):
+    """The outline sheet: the outline columns, a blank column, the profile columns."""
+    ocols, pcols = lay.outline_columns, lay.profile_columns
+    otmpl = {c.key: outline_template(lay, plan, c.formula) for c in ocols if c.formula}
+    ptmpl = {c.key: outline_template(lay, plan, c.formula) for c in pcols if c.formula}
+    yield [c.header for c in ocols] + [None] + [c.header for c in pcols]
+    for i in range(max(plan.outline_length, plan.profile_length)):
         r = 2 + i
-        n, row_in_block, xcol = outline_index(lay.rows, i)
         row: list[Any] = []
-        for oc in cols:
-            if oc.constant:
-                row.append(int(oc.constant.format(n=n, row=row_in_block, xcol=xcol)))
-            else:
-                row.append(tmpl[oc.key].format(r=r, q=r - 1))
+        if i < plan.outline_length:
+            n, j = outline_index(lay.rows, i)
+            for c in ocols:
+                row.append(int(c.constant.format(n=n, j=j)) if c.constant
+                           else otmpl[c.key].format(r=r, q=r - 1))
+        else:
+            row += [None] * len(ocols)
+        row.append(None)
+        if i < plan.profile_length:
+            for c in pcols:
+                row.append(int(c.constant.format(k=i)) if c.constant
+                           else ptmpl[c.key].format(r=r, q=r - 1))
         yield row
 
 
@@ -266,8 +275,9 @@ def _scatter(series: list[Series], size_cm: float = 15) -> ScatterChart:
 
 def _gear_chart(lay: Layout, plan: SheetPlan, outline_ws: Any, gear_ws: Any) -> ScatterChart:
     last = 1 + plan.outline_length
+    oc = outline_sheet_columns(lay)
     return _scatter([
-        _series(outline_ws, 4, 5, 2, last, "gear"),
+        _series(outline_ws, oc["o_x"], oc["o_y"], 2, last, "gear"),
         _series(gear_ws, plan.col["HX"], plan.col["HY"], plan.r0, plan.r0 + 360, "shaft hole"),
         _cells_series(gear_ws, lay.frame, "frame", visible=False),
     ])
