@@ -23,7 +23,14 @@ import formulas
 import openpyxl
 import pytest
 
-from generator.layout import Layout, SheetPlan, col_letter, load_layout, split_addr
+from generator.layout import (
+    Layout,
+    SheetPlan,
+    col_letter,
+    load_layout,
+    outline_sheet_columns,
+    split_addr,
+)
 from generator.params import GearParams
 from generator.plotter import TEMPLATE_DIR
 from generator.workbook import write_workbook
@@ -181,18 +188,26 @@ def test_columns_run_down_from_the_header_without_gaps(book: Any, lay: Layout,
         gaps = [lay.first_data_row + i for i, v in enumerate(values[:n]) if v is None]
         assert not gaps, f"{key} ({col_letter(plan.col[key])}) has empty cells at rows {gaps}"
         assert all(v is None for v in values[n:]), f"{key} runs past its {n} rows"
+    # the chart's data sheet: the outline (every tooth) and tooth 0's profile
     out = book[lay.outline_sheet]
-    assert [c.value for c in out[1]] == [c.header for c in lay.outline_columns]
-    length = 30 * 3 * lay.rows
-    assert out.max_row == 1 + length
-    for c, col in enumerate(out.iter_cols(min_row=2, max_row=1 + length, values_only=True)):
-        assert None not in col, lay.outline_columns[c].key
+    where = outline_sheet_columns(lay)
+    lengths = {c.key: plan.outline_length for c in lay.outline_columns}
+    lengths.update({c.key: plan.profile_length for c in lay.profile_columns})
+    assert plan.outline_length == 30 * 3 * lay.rows and plan.profile_length == 3 * lay.rows
+    assert out.max_row == 1 + plan.outline_length
+    for c in (*lay.outline_columns, *lay.profile_columns):
+        assert out.cell(1, where[c.key]).value == c.header
+        values = [v for (v,) in out.iter_rows(min_row=2, min_col=where[c.key],
+                                              max_col=where[c.key], values_only=True)]
+        n = lengths[c.key]
+        assert None not in values[:n] and all(v is None for v in values[n:]), c.key
 
 
 def index_constants(lay: Layout, plan: SheetPlan) -> dict[tuple[str, int, int], float]:
     """Every number a sheet may hold besides the inputs: row and tooth indices, as the issue
-    describes them, computed here (the outline order: per tooth n, curve T1 down its rows,
-    T2 back up them, then C down: rows 1..m, m..1, 1..m; X columns 6n+1, 6n+3, 6n+5)."""
+    and the layout describe them, computed here: the tooth number above each tooth column, one
+    row per degree of the shaft hole, Nmax, and on the outline sheet the point k of tooth 0's
+    profile (3 x rows points) and, per outline row i = n 3 rows + j, tooth n and point j."""
     m = lay.rows
     out: dict[tuple[str, int, int], float] = {}
     for n in range(plan.nmax):
@@ -200,19 +215,17 @@ def index_constants(lay: Layout, plan: SheetPlan) -> dict[tuple[str, int, int], 
             out[("Gear", lay.tooth_row, plan.first_tooth_col + 6 * n + k)] = n
     shaft_col = plan.col["shaft_deg"]
     for i in range(361):
-        out[("Gear", lay.first_data_row + i, shaft_col)] = i  # one row per degree
+        out[("Gear", lay.first_data_row + i, shaft_col)] = i
     status = lay.status
     col, row = split_addr(status["nmax_cell"])
     out[("Gear", row, col)] = plan.nmax
-    keys = [c.key for c in lay.outline_columns]
+    where = outline_sheet_columns(lay)
     for i in range(plan.nmax * 3 * m):
         n, j = divmod(i, 3 * m)
-        part, k = divmod(j, m)
-        row_in_block = (m - k) if part == 1 else k + 1
-        r = 2 + i
-        out[("Outline", r, keys.index("o_tooth") + 1)] = n
-        out[("Outline", r, keys.index("o_row") + 1)] = row_in_block
-        out[("Outline", r, keys.index("o_col") + 1)] = 6 * n + 1 + 2 * part
+        out[("Outline", 2 + i, where["o_tooth"])] = n
+        out[("Outline", 2 + i, where["o_point"])] = j
+    for k in range(3 * m):
+        out[("Outline", 2 + k, where["p_point"])] = k
     return out
 
 
@@ -267,7 +280,8 @@ def test_only_functions_all_three_evaluators_share(book: Any, lay: Layout) -> No
     assert listed == ALLOWED_FUNCTIONS, sorted(listed ^ ALLOWED_FUNCTIONS)
     assert re.match(r"No aggregates \(MIN, MAX, AND, OR\)", text[end:])
     data = tomllib.loads(text)
-    for c in data["columns"] + data["tooth_columns"] + data["outline_columns"]:
+    for c in (data["columns"] + data["tooth_columns"] + data["outline_columns"]
+              + data["profile_columns"]):
         for f in [c.get("formula", ""), *c.get("first", [])]:
             assert not formula_parts(f)[0] & AGGREGATES, c["key"]
 
@@ -395,8 +409,9 @@ def test_chart_plots_assembled_outlines_with_few_series(lay: Layout) -> None:
         length = nmax * 3 * 8
         refs = [(s.findtext("c:xVal//c:f", namespaces=NS), s.findtext("c:yVal//c:f", namespaces=NS))
                 for s in series]
-        assert refs[0] == (f"'{lay.outline_sheet}'!$D$2:$D${1 + length}",
-                           f"'{lay.outline_sheet}'!$E$2:$E${1 + length}")
+        x, y = (col_letter(outline_sheet_columns(lay)[k]) for k in ("o_x", "o_y"))
+        assert refs[0] == (f"'{lay.outline_sheet}'!${x}$2:${x}${1 + length}",
+                           f"'{lay.outline_sheet}'!${y}$2:${y}${1 + length}")
         for s in series:
             assert s.find("c:marker/c:symbol", NS).get("val") == "none"
             assert s.find("c:smooth", NS).get("val") == "0"

@@ -31,7 +31,7 @@ from PIL import Image
 
 from generator.columns import base_columns, derived_values, outline_columns, tooth_columns
 from generator.geometry import build
-from generator.layout import Layout, SheetPlan, col_letter, load_layout
+from generator.layout import Layout, SheetPlan, col_letter, load_layout, outline_sheet_columns
 from generator.libreoffice import Calc, CellError, Page
 from generator.libreoffice import Workbook as Book
 from generator.params import GearParams
@@ -140,9 +140,11 @@ def recalculated(book: Book, lay: Layout, plan: SheetPlan, sheet: str = "Gear",
     last = col_letter(plan.first_tooth_col + 6 * plan.nmax - 1)
     r0, height = plan.r0, max(361, lay.rows)
     q = f"'{sheet}'"
+    where = outline_sheet_columns(lay)
     block, outline, named, status = book.read_many([
         f"{q}!A{r0}:{last}{r0 + height - 1}",
-        f"'{outline_sheet or lay.outline_sheet}'!A2:E{1 + plan.outline_length}",
+        f"'{outline_sheet or lay.outline_sheet}'!A2:{col_letter(max(where.values()))}"
+        f"{1 + plan.outline_length}",
         f"{q}!C{min(d.row for d in lay.derived)}:C{max(d.row for d in lay.derived)}",
         f"{q}!{lay.status['cell']}"])
     first = min(d.row for d in lay.derived)
@@ -179,12 +181,14 @@ def compare_with_numpy(sheet: Sheet, case: Case, lay: Layout, plan: SheetPlan,
         below = sheet.block[len(want):, c - 1]
         if not np.isnan(below).all():
             bad.append(f"{sheet_name}!{col_letter(c)}: values below its {len(want)} rows")
-    for j, oc in enumerate(lay.outline_columns):
-        want = outline[oc.key]
+    for key, c in outline_sheet_columns(lay).items():  # the outline and tooth 0's profile
+        want = outline[key]
         n += len(want)
-        letter = col_letter(j + 1)
-        bad += differences(sheet.outline[:, j], want,
+        letter = col_letter(c)
+        bad += differences(sheet.outline[:len(want), c - 1], want,
                            lambda i, letter=letter: f"{lay.outline_sheet}!{letter}{2 + i}")
+        if not np.isnan(sheet.outline[len(want):, c - 1]).all():
+            bad.append(f"{lay.outline_sheet}!{letter}: values below its {len(want)} rows")
     for key, want in derived.items():
         n += 1
         bad += differences(np.array([sheet.named[key]], float), np.array([want]),
@@ -196,7 +200,10 @@ def compare_with_numpy(sheet: Sheet, case: Case, lay: Layout, plan: SheetPlan,
 def placed_outline(sheet: Sheet, teeth: int, lay: Layout) -> np.ndarray:
     """The outline columns of the teeth that exist, as a ring without repeated points (the
     thesis's truncation repeats a column's last point)."""
-    xy = sheet.outline[:teeth * 3 * lay.rows, 3:5]
+    where = outline_sheet_columns(lay)
+    x, y = where["o_x"] - 1, where["o_y"] - 1
+    assert y == x + 1
+    xy = sheet.outline[:teeth * 3 * lay.rows, x:y + 1]
     keep = np.ones(len(xy), bool)
     keep[1:] = np.abs(np.diff(xy, axis=0)).max(axis=1) > 1e-12
     ring = xy[keep]
@@ -248,8 +255,29 @@ def test_default_file_as_generated(book: Book, lay: Layout) -> None:
     plan = lay.sheet_for(NMAX)
     sheet = recalculated(book, lay, plan)
     case = CASES[0]
-    assert compare_with_numpy(sheet, case, lay, plan) > 33_000 + 5 * 14_400
+    assert compare_with_numpy(sheet, case, lay, plan) > 33_000 + 4 * 14_400
     check_against_textbook(sheet, case, lay, plan)
+
+
+@pytest.mark.slow
+def test_300_tooth_columns_in_libreoffice(calc: Calc, gearsheet: Any, tmp_path: Path,
+                                          lay: Layout) -> None:
+    """--max-teeth 300 (issue 3: at least 300 must work), N = Nmax = 300 typed with a kerf:
+    870,000 cells against numpy, every tooth to its tip, and the chart's extent.  Measured:
+    generation 10 s, open 15 s, recalculation and read 8 s."""
+    case = Case("300 teeth", 300, 10, 20, 1.0, kerf=0.005)
+    path = generate(gearsheet, tmp_path / "g300.xlsx", "--teeth", "12", "--diametral-pitch",
+                    "4", "--max-teeth", "300")
+    plan = lay.sheet_for(300)
+    with calc.open(path) as book:
+        book.set(case.cells())
+        sheet = recalculated(book, lay, plan)
+        page = book.export_png(lay.chart_sheet, tmp_path / "chart.png", dpi=DPI)
+    assert compare_with_numpy(sheet, case, lay, plan) > 800_000
+    check_against_textbook(sheet, case, lay, plan)
+    # the chart: 300 teeth are too fine to count at 150 dpi, the gear's size and shape are not
+    drawn = drawn_gear(tmp_path / "chart.png", page, placed_outline(sheet, 300, lay))
+    check_chart(drawn, ChartCase(case), count_teeth=False)
 
 
 def test_inputs_unlocked_and_validated_as_calc_reads_them(book: Book, lay: Layout) -> None:
@@ -466,7 +494,7 @@ def drawn_gear(png: Path, page: Page, outline_xy: np.ndarray) -> Drawn:
     return Drawn(pieces, mask, (sx, sy), centre)
 
 
-def check_chart(d: Drawn, cc: ChartCase) -> None:
+def check_chart(d: Drawn, cc: ChartCase, count_teeth: bool = True) -> None:
     name = cc.case.name
     sx, sy = d.scale
     # Equal scale, so a round gear looks round: the file asks for a square plot area between
@@ -500,7 +528,9 @@ def check_chart(d: Drawn, cc: ChartCase) -> None:
         stray = ink < cc.root - px - half
     assert not stray.any(), (name, "ink inside the root circle", int(stray.sum()))
     # N teeth: a circle between root and tip crosses two flanks per tooth
-    assert runs_on_circle(d.mask, d.centre, d.scale, (cc.root + cc.tip) / 2) == 2 * cc.case.teeth
+    if count_teeth:
+        crossings = runs_on_circle(d.mask, d.centre, d.scale, (cc.root + cc.tip) / 2)
+        assert crossings == 2 * cc.case.teeth, (name, crossings)
 
 
 def test_chart_follows_the_inputs(book: Book, lay: Layout, tmp_path: Path) -> None:
