@@ -427,6 +427,7 @@ def test_pair_chart_shows_both_gears_at_one_scale(thesis_pair: Book, pl: PairLay
 
 # ---- structure (openpyxl, no LibreOffice) ---------------------------------------------------
 
+@pytest.mark.slow  # reads 180,000 cells with openpyxl: about 6 s
 def test_pair_workbook_is_live_formulas(lay: Layout, pl: PairLayout) -> None:
     """As on the Gear sheet: the only numbers are what a user types (the Gear sheet's inputs,
     N2, gear 2's shaft, the turn) and the index constants; gear 2's inputs are formulas of the
