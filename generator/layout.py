@@ -220,7 +220,8 @@ def status_formula(lay: Layout, nmax: int) -> str:
     regen = (
         f'"Only {nmax} tooth columns in this file: regenerate it with: gearsheet gear --teeth "'
         f'&{c["N"]}&" --diametral-pitch "&{c["P"]}&" --pressure-angle "&{c["phi_deg"]}'
-        f'&" --shaft "&{c["s"]}&" --max-teeth "&{c["N"]}&" -o gear.xlsx"'
+        f'&" --shaft "&{c["s"]}&{regen_extras(c["b_in"], c["K"])}'
+        f'&" --max-teeth "&{c["N"]}&" -o gear.xlsx"'
     )
     return (
         f'=IF({c["N"]}>{nmax},{regen},'
@@ -232,6 +233,13 @@ def status_formula(lay: Layout, nmax: int) -> str:
         f'IF({c["s"]}>={c["D_R"]},"The shaft does not fit inside the root circle",'
         f'"OK"))))))'
     )
+
+
+def regen_extras(backlash: str, kerf: str) -> str:
+    """The --backlash and --kerf options of a regenerate command, as a formula piece: present
+    only when the cells are set."""
+    return (f'IF({backlash}="",""," --backlash "&{backlash})'
+            f'&IF({kerf}>0," --kerf "&{kerf},"")')
 
 
 def outline_index(rows: int, i: int) -> tuple[int, int]:

@@ -12,7 +12,16 @@ from dataclasses import dataclass, replace
 from functools import cache
 from typing import Any
 
-from .layout import Derived, Input, Layout, SheetPlan, abs_addr, col_letter, load_layout
+from .layout import (
+    Derived,
+    Input,
+    Layout,
+    SheetPlan,
+    abs_addr,
+    col_letter,
+    load_layout,
+    regen_extras,
+)
 from .plotter import TEMPLATE_DIR
 
 _PLACEHOLDER = re.compile(r"\{(?:([A-Za-z][A-Za-z0-9 ]*):)?([A-Za-z_0-9]+)\}")
@@ -125,10 +134,16 @@ def pair_template(pattern: str, plans: dict[str, SheetPlan], pl: PairLayout) -> 
 
 
 def pair_status_formula(pl: PairLayout, gear: Layout, nmax2: int) -> str:
-    c = {k: abs_addr(pl.cell_of(k)) for k in ("N1", "N2", "overrun1", "overrun2")}
+    c = {k: abs_addr(pl.cell_of(k)) for k in ("N1", "N2", "s2", "overrun1", "overrun2")}
     g = f"'{gear.sheet}'!"
+
+    def gc(key: str) -> str:
+        return g + abs_addr(gear.cell_of(key))
+
     regen = (f'"Only {nmax2} tooth columns for gear 2: regenerate with: gearsheet pair --teeth "'
-             f'&{c["N1"]}&" "&{c["N2"]}&" --diametral-pitch "&{g}{abs_addr(gear.cell_of("P"))}'
+             f'&{c["N1"]}&" "&{c["N2"]}&" --diametral-pitch "&{gc("P")}'
+             f'&" --pressure-angle "&{gc("phi_deg")}&" --shaft "&{gc("s")}&" "&{c["s2"]}'
+             f'&{regen_extras(gc("b_in"), gc("K"))}'
              f'&" --max-teeth "&{c["N2"]}&" -o pair.xlsx"')
     return (
         f'=IF({c["N2"]}>{nmax2},{regen},'

@@ -35,6 +35,7 @@ from .errors import GearsheetError
 from .geometry import build
 from .layout import (
     Column,
+    Input,
     Layout,
     SheetPlan,
     abs_addr,
@@ -202,10 +203,12 @@ def _outline_rows(lay: Layout, plan: SheetPlan) -> Iterator[list[Any]]:
         yield row
 
 
+Rule = tuple[str, str, str, str | None, str]  # type, operator, formula1, formula2, error
+
+
 def _validations(ws: Any, lay: Layout, nmax: int) -> None:
-    by_key = {i.key: i for i in lay.inputs}
     root = abs_addr(lay.cell_of("D_R"))
-    rules = {
+    rules: dict[str, Rule] = {
         "phi_deg": ("decimal", "between", "10", "35",
                     "Pressure Angle must be between 10 and 35 degrees."),
         "P": ("decimal", "greaterThan", "0", None, "Diametral Pitch must be a positive number."),
@@ -218,10 +221,17 @@ def _validations(ws: Any, lay: Layout, nmax: int) -> None:
                  "Backlash must be 0 or more inches (leave it empty for Eq. 3-8)."),
         "K": ("decimal", "greaterThanOrEqual", "0", None, "Kerf must be 0 or more inches."),
     }
+    _add_validations(ws, lay.inputs, rules, blank_ok={"b_in"})
+
+
+def _add_validations(ws: Any, inputs: tuple[Input, ...], rules: dict[str, Rule],
+                     blank_ok: set[str]) -> None:
+    """Data validation with an input message and a stop-style error message per input cell."""
+    by_key = {i.key: i for i in inputs}
     for key, (kind, op, f1, f2, error) in rules.items():
         inp = by_key[key]
         dv = DataValidation(type=kind, operator=op, formula1=f1, formula2=f2,
-                            allow_blank=(key == "b_in"), showErrorMessage=True,
+                            allow_blank=(key in blank_ok), showErrorMessage=True,
                             showInputMessage=True, errorStyle="stop",
                             errorTitle=f"{inp.label}", error=error,
                             promptTitle=f"{inp.label} {inp.symbol}", prompt=inp.prompt[:255])
@@ -361,6 +371,19 @@ def _write_pair(wb: Any, plans: dict[str, SheetPlan], p2: GearParams) -> Any:
         put(rel_addr(col + 1, row), inp.unit)
     put(pl.status["label_cell"], "Status", font=_BOLD)
     put(pl.status["cell"], pair_status_formula(pl, gear.layout, gear2.nmax), font=_BOLD)
+    put("A7", "The chart shows the cut paths: with a kerf K each runs K/2 outside its part, so "
+              "there they come K closer than the parts will.")
+    root2 = f"'{gear2.layout.sheet}'!{abs_addr(gear2.layout.cell_of('D_R'))}"
+    _add_validations(ws, pl.inputs, {
+        "N2": ("whole", "between", "3", str(gear2.nmax),
+               f"Teeth of Gear 2 must be a whole number from 3 to {gear2.nmax} in this file; "
+               "for more, regenerate it with gearsheet pair ... --max-teeth N2."),
+        "s2": ("decimal", "between", "0", root2,
+               "Shaft Diameter of Gear 2 must be 0 (no hole) or more, and less than gear 2's "
+               "root diameter."),
+        "theta": ("decimal", "between", "-36000", "36000",
+                  "Driver Turn is an angle in degrees."),
+    }, blank_ok=set())
     put(pl.chart_anchor.rstrip("0123456789") + "1", "=" + abs_addr(pl.cell_of("title")),
         font=Font(bold=True, size=14))
     for i, d in enumerate(pl.derived):
