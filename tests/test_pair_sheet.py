@@ -356,6 +356,44 @@ def test_pair_inputs_unlocked_on_a_protected_sheet(other_pair: Book, pl: PairLay
     assert other_pair.protection(f"{pl.data_sheet}!A2").locked
 
 
+@LO
+def test_pair_inputs_carry_validation(other_pair: Book, pl: PairLayout) -> None:
+    """N2, gear 2's shaft and the turn carry input and stop-style error messages, as the Gear
+    sheet's inputs do (they once had none); N2 is limited to gear 2's tooth columns."""
+    for inp in pl.inputs:
+        v = other_pair.protection(f"{pl.sheet}!{inp.cell}").validation
+        assert v is not None and v.show_input and v.show_error, inp.cell
+        assert v.error_style == "STOP" and v.error_message and v.input_message, inp.cell
+    n2 = other_pair.protection(f"{pl.sheet}!{pl.cell_of('N2')}").validation
+    assert n2 is not None and (n2.type, n2.formula1, n2.formula2) == ("WHOLE", "3", "36")
+
+
+@LO
+def test_regenerate_command_keeps_angle_shafts_backlash_and_kerf(
+        other_pair: Book, pl: PairLayout, calc: Calc, gearsheet: Any, tmp_path: Path) -> None:
+    """The command the Pair status names, run as it stands, rebuilds the pair as typed
+    (pressure angle and shafts were once left out, so a 20 deg pair came back at 14.5 deg)."""
+    typed = PairCase(18, 40, 6, 20, 0.375, 0.5, 0.01, 0.006)
+    type_pair(other_pair, pl, typed, 0.0)
+    other_pair.calculate()
+    status = str(other_pair.read(f"{pl.sheet}!{pl.status['cell']}")[0][0])
+    words = status.split("regenerate with: ", 1)[1].split()
+    assert words[:2] == ["gearsheet", "pair"], status
+    out = tmp_path / "again.xlsx"
+    words[words.index("-o") + 1] = str(out)
+    res = gearsheet(*words[1:])
+    assert res.returncode == 0, res.stderr
+    with calc.open(out) as again:
+        gear = [r[0][0] for r in again.read_many(
+            [f"Gear!{c}" for c in ("C2", "C3", "C4", "C5", "G2", "G3")])]
+        assert gear == [20.0, 6.0, 18.0, 0.375, 0.01, 0.006]
+        pair = [r[0][0] for r in again.read_many(
+            [f"{pl.sheet}!{pl.cell_of(k)}" for k in ("N2", "s2")])]
+        assert pair == [40.0, 0.5]
+    type_pair(other_pair, pl, NO_INTERFERENCE, 0.0)
+    other_pair.calculate()
+
+
 # ---- the chart --------------------------------------------------------------------------------
 
 def orange(img: np.ndarray) -> np.ndarray:

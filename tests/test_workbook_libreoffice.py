@@ -340,6 +340,26 @@ def test_more_teeth_than_columns_names_the_regenerate_command(book: Book, lay: L
     assert status_after(book, lay, CASES[0].cells()) == "OK"
 
 
+def test_regenerate_command_rebuilds_the_gear_as_typed(book: Book, lay: Layout, calc: Calc,
+                                                       gearsheet: Any, tmp_path: Path) -> None:
+    """The command the status cell names, run as it stands, writes a workbook for the very gear
+    the user typed: backlash and kerf included (they were once left out)."""
+    typed = Case("40 teeth with backlash and kerf", 40, 6, 20, 0.5, 0.012, 0.008)
+    status = status_after(book, lay, typed.cells())
+    command = status.split("regenerate it with: ", 1)[1]
+    words = command.split()
+    assert words[:2] == ["gearsheet", "gear"] and "--backlash" in words and "--kerf" in words
+    out = tmp_path / "regenerated.xlsx"
+    words[words.index("-o") + 1] = str(out)
+    result = gearsheet(*words[1:])
+    assert result.returncode == 0, result.stderr
+    with calc.open(out) as again:
+        got = again.read_many([f"Gear!{c}" for c in ("C2", "C3", "C4", "C5", "G2", "G3")])
+        assert [row[0][0] for row in got] == [20.0, 6.0, 40.0, 0.5, 0.012, 0.008]
+        assert str(again.read(f"Gear!{lay.status['cell']}")[0][0]) == "OK"
+    assert status_after(book, lay, CASES[0].cells()) == "OK"
+
+
 def test_as_many_teeth_as_columns_with_root_outside_base(calc: Calc, gearsheet: Any,
                                                          tmp_path: Path, lay: Layout) -> None:
     """42 teeth at 20 degrees: the root circle lies outside the base circle from
