@@ -31,7 +31,17 @@ import tracemalloc
 from collections.abc import Callable
 from pathlib import Path
 
-from bench_workbook import SIZES, Gear, Measured, command, gears, generate, measure, median
+from bench_workbook import (
+    SIZES,
+    Gear,
+    Measured,
+    command,
+    formula_cells,
+    gears,
+    measure,
+    median,
+    workbook,
+)
 
 from generator.columns import base_columns, derived_values, outline_columns, tooth_columns
 from generator.engine import evaluate
@@ -46,7 +56,7 @@ from generator.xlsx_reader import read_book
 TITLE = "eval: gearsheet eval vs LibreOffice vs formulas' ExcelModel vs numpy alone"
 
 REPEAT = 3
-LO_REPEAT = {30: 3, 100: 3, 300: 1}
+LO_REPEAT = {30: 3, 100: 1, 300: 1}
 MODEL_LIMIT = 90.0  # seconds for the 30-tooth ExcelModel run (it needs 400+ s: NOTES.md)
 MODEL_SMALL_LIMIT = 120.0  # it takes ~16 s
 MODEL_MEMORY = 8 << 30  # RLIMIT_AS of the ExcelModel process: the machine is shared
@@ -185,12 +195,7 @@ def run() -> list[str]:
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
         out = tmp / "gear.plt"
-        books: list[tuple[Gear, Path]] = []
-        for nmax in SIZES:
-            for g in gears(nmax):
-                path = tmp / f"{g.teeth}-{nmax}.xlsx"
-                generate(g, path, repeat=1)
-                books.append((g, path))
+        books = [(g, workbook(g)) for nmax in SIZES for g in gears(nmax)]
 
         evals = {path: eval_process(path, out) for _, path in books}
         phases = {path: eval_phases(path) for _, path in books}
@@ -213,24 +218,28 @@ def run() -> list[str]:
 
         lines.append("")
         head = (f"{'Nmax':>4}  {'gear':22} {'LO+start':>8} {'LO':>7} {'start':>6} "
-                f"{'soffice':>8} | {'LO+start/eval':>13} {'LO/eval':>7} | {'eval LO copy':>12}")
+                f"{'soffice':>8} | {'LO+start/eval':>13} {'LO/eval':>7} | "
+                f"{'eval of the LO copy':>19} {'/LO':>5}")
         lines += ["LibreOffice headless, open + calculateAll + save .xlsx (generator.libreoffice;"
                   " soffice.bin peak RSS), and eval of the copy LibreOffice saved:",
                   head, "-" * len(head)]
-        for g, path in books:
+        for i, (g, path) in enumerate(books):
             saved = path.with_name(path.stem + "-lo.xlsx")
             cold, warm, start, peak = libreoffice(path, saved, LO_REPEAT[g.nmax])
-            lo_eval = median([measure(eval_argv(saved, out))])
             e = evals[path].seconds
-            faster = "eval faster" if e < warm else "LO faster"
+            copy = ""
+            if i % 2 == 0:  # the LO copy of the 12-tooth file only: its eval is the slow one
+                lo_eval = measure(eval_argv(saved, out))
+                assert lo_eval.returncode == 0, lo_eval
+                copy = (f"{lo_eval.seconds:6.2f}s {lo_eval.peak_mb:5.0f} MB "
+                        f"{lo_eval.seconds / warm:4.1f}x")
             lines.append(f"{g.nmax:>4}  {g.label:22} {cold:7.2f}s {warm:6.2f}s {start:5.2f}s "
-                         f"{peak:5.0f} MB | {cold / e:12.1f}x {warm / e:6.1f}x | "
-                         f"{lo_eval.seconds:6.2f}s {lo_eval.peak_mb:4.0f} MB  ({faster})")
+                         f"{peak:5.0f} MB | {cold / e:12.1f}x {warm / e:6.1f}x | {copy}")
         reps = ", ".join(f"{n} at Nmax {k}" for k, n in LO_REPEAT.items())
         lines.append(f"LO: median of opens in one running soffice ({reps}); LO+start: one fresh "
-                     "Calc() from its start to the saved file (shutdown not counted);")
-        lines.append("eval LO copy: one run of the whole process on the file LibreOffice saved")
-
+                     "Calc() from its start to the saved file (shutdown not counted); ratios")
+        lines.append("over eval's median; eval of the LO copy: one run of the whole process on "
+                     "the file LibreOffice saved (its cached values and formula markup)")
         lines.append("")
         lines.append("formulas' ExcelModel (gearsheet eval --engine model), limit "
                      f"{MODEL_SMALL_LIMIT:g} s / {MODEL_LIMIT:g} s, address space "
@@ -241,7 +250,7 @@ def run() -> list[str]:
         coarse = ("--tolerance", "0.002")  # 20 rows cannot follow the involute to 0.001 in
         columns_small = median([measure(eval_argv(small, out, *coarse)) for _ in range(REPEAT)])
         model_small = excel_model(small, out, MODEL_SMALL_LIMIT, *coarse)
-        lines.append(f"  4T, Nmax 4, 20 rows (2,555 formulas): ExcelModel "
+        lines.append(f"  4T, Nmax 4, 20 rows ({formula_cells(small):,} formulas): ExcelModel "
                      f"{_model_cell(model_small, MODEL_SMALL_LIMIT)}; default engine "
                      f"{columns_small.seconds:.2f} s, {columns_small.peak_mb:.0f} MB; ratio "
                      f"{model_small.seconds / columns_small.seconds:.0f}x"

@@ -141,14 +141,30 @@ def formula_cells(path: Path) -> int:
                    if n.startswith("xl/worksheets/"))
 
 
+_KEPT: list[tempfile.TemporaryDirectory[str]] = []  # removed when the interpreter exits
+
+
+def _path(g: Gear) -> Path:
+    if not _KEPT:
+        _KEPT.append(tempfile.TemporaryDirectory(prefix="gearsheet-bench-"))
+    return Path(_KEPT[0].name) / f"{g.teeth}-{g.nmax}.xlsx"
+
+
+def workbook(g: Gear) -> Path:
+    """The workbook for g, generated once per ``make bench`` (by run() here, or on demand)."""
+    path = _path(g)
+    if not path.exists():
+        generate(g, path)
+    return path
+
+
 def run() -> list[str]:
     rows = []
-    with tempfile.TemporaryDirectory() as tmp:
-        for nmax in SIZES:
-            for g in gears(nmax):
-                path = Path(tmp) / f"{g.teeth}-{nmax}.xlsx"
-                m = generate(g, path, REPEAT[nmax])
-                rows.append((g, m, path.stat().st_size, formula_cells(path)))
+    for nmax in SIZES:
+        for g in gears(nmax):
+            path = _path(g)
+            m = generate(g, path, REPEAT[nmax])
+            rows.append((g, m, path.stat().st_size, formula_cells(path)))
     head = (f"{'Nmax':>4}  {'gear':24} {'wall':>7} {'peak RSS':>9} {'file':>8} "
             f"{'formulas':>9}  goal")
     lines = [head, "-" * len(head)]
