@@ -280,8 +280,12 @@ def read_book(path: str, only: set[str] | None = None) -> Book:
     return Book(path=path, sheets=sheets, groups=groups, sheet_order=order)
 
 
+# A cell: its address, its attributes, a plain formula (as openpyxl writes it, or as
+# LibreOffice does with aca="false"; shared and array formulas fall to the slower path), its
+# value, and whatever else it holds.
 _CELL_FAST = re.compile(
-    rb'<c r="([A-Z]+)([0-9]+)"([^>]*?)(?:/>|>(?:<f>([^<]*)</f>)?(?:<v>([^<]*)</v>)?(.*?)</c>)',
+    rb'<c r="([A-Z]+)([0-9]+)"([^>]*?)(?:/>|>(?:<f(?: aca="(?:false|true)")?>([^<]*)</f>)?'
+    rb'(?:<v>([^<]*)</v>)?(.*?)</c>)',
     re.S)
 
 
