@@ -402,6 +402,9 @@ def assemble(vals: Sheetful, g: Gear, lay: Layout, plan: SheetPlan) -> Drawing:
     angle on a circle), so the deviation from the true profile can be measured."""
     budget = sampling_budget(g.params.tolerance)
     pieces: list[Piece] = []
+    # Every tooth's cells are tooth 0's turned, so the cell rows chosen for tooth 0's flanks
+    # serve all of them; drawing_deviation later measures every tooth all the same.
+    chosen: dict[tuple[bool, int], np.ndarray] = {}
     for n in range(g.N):
         def col(key: str, n: int = n) -> Array:
             return vals.column(lay.sheet, plan.col[f"{key}{n}"], plan.r0, lay.rows)[0]
@@ -415,9 +418,10 @@ def assemble(vals: Sheetful, g: Gear, lay: Layout, plan: SheetPlan) -> Drawing:
         turn = n * g.S
         rad1 = np.hypot(*t1.T)
         tip = int(np.argmax(rad1 >= g.ra_c - 1e-9))
-        pieces += _flank_pieces(g, t1[:tip + 1], turn, mirrored=False, budget=budget)
+        pieces += _flank_pieces(g, t1[:tip + 1], turn, mirrored=False, budget=budget,
+                                chosen=chosen)
         pieces.append(_arc_piece(t1[tip:], g.ra_c, budget))
-        pieces += _flank_pieces(g, t2, turn, mirrored=True, budget=budget)
+        pieces += _flank_pieces(g, t2, turn, mirrored=True, budget=budget, chosen=chosen)
         pieces.append(_arc_piece(cc, g.rf_c, budget))
     contours = [Contour(tuple(pieces), "outline")]
     if g.rh_c > 0:
@@ -435,8 +439,8 @@ def assemble(vals: Sheetful, g: Gear, lay: Layout, plan: SheetPlan) -> Drawing:
                    tuple(Circle((0.0, 0.0), r, lab, st) for lab, r, st in circles))
 
 
-def _flank_pieces(g: Gear, pts: Array, turn: float, mirrored: bool, budget: float
-                  ) -> list[Piece]:
+def _flank_pieces(g: Gear, pts: Array, turn: float, mirrored: bool, budget: float,
+                  chosen: dict[tuple[bool, int], np.ndarray]) -> list[Piece]:
     """Flank points root to tip (or tip to root when mirrored): the radial line A/E where the
     points sit below the involute's start, then the involute, thinned to the fewest cell points
     whose chords keep within the budget of the exact involute."""
@@ -460,7 +464,10 @@ def _flank_pieces(g: Gear, pts: Array, turn: float, mirrored: bool, budget: floa
             xy = g.mirror(xy)
         return rotate(xy, turn)
 
-    keep = _thin(exact, L, inv_pts, budget)
+    key = (mirrored, len(L))
+    keep = chosen.get(key)
+    if keep is None:
+        keep = chosen[key] = _thin(exact, L, inv_pts, budget)
     piece = Piece("involute", exact, L[keep], fixed=inv_pts[keep])
     out.append(piece)
     if mirrored:
