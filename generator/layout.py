@@ -291,11 +291,10 @@ def _columns(raw: list[dict[str, Any]]) -> tuple[Column, ...]:
     )
 
 
-@cache
-def load_layout() -> Layout:
-    with open(TEMPLATE_DIR / "gear_layout.toml", "rb") as f:
-        data = tomllib.load(f)
-    sheet = data["sheet"]
+def named_cells(data: dict[str, Any]) -> tuple[tuple[Input, ...], tuple[Derived, ...],
+                                               dict[str, str]]:
+    """A layout file's inputs and derived cells (each derived cell carries the section heading
+    above it) and every name's cell address."""
     inputs = tuple(Input(**i) for i in data["inputs"])
     section = ""
     derived = []
@@ -304,6 +303,15 @@ def load_layout() -> Layout:
         derived.append(Derived(**{**d, "section": section}))
     names = {i.key: i.cell for i in inputs}
     names.update({d.key: d.cell for d in derived})
+    return inputs, tuple(derived), names
+
+
+@cache
+def load_layout() -> Layout:
+    with open(TEMPLATE_DIR / "gear_layout.toml", "rb") as f:
+        data = tomllib.load(f)
+    sheet = data["sheet"]
+    inputs, derived, names = named_cells(data)
     return Layout(
         sheet=sheet["name"],
         chart_sheet=sheet["chart_sheet"],
@@ -314,7 +322,7 @@ def load_layout() -> Layout:
         first_data_row=sheet["first_data_row"],
         nmax_default=sheet["nmax_default"],
         inputs=inputs,
-        derived=tuple(derived),
+        derived=derived,
         columns=_columns(data["columns"]),
         tooth_columns=_columns(data["tooth_columns"]),
         outline_columns=_columns(data["outline_columns"]),

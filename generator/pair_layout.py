@@ -20,6 +20,7 @@ from .layout import (
     abs_addr,
     col_letter,
     load_layout,
+    named_cells,
     regen_extras,
 )
 from .plotter import TEMPLATE_DIR
@@ -64,19 +65,12 @@ def load_pair_layout() -> PairLayout:
     with open(TEMPLATE_DIR / "pair_layout.toml", "rb") as f:
         data = tomllib.load(f)
     s = data["sheet"]
-    inputs = tuple(Input(**i) for i in data["inputs"])
-    section = ""
-    derived = []
-    for d in data["derived"]:
-        section = d.get("section", section)
-        derived.append(Derived(**{**d, "section": section}))
-    names = {i.key: i.cell for i in inputs}
-    names.update({d.key: d.cell for d in derived})
+    inputs, derived, names = named_cells(data)
     return PairLayout(
         sheet=s["name"], gear2_sheet=s["gear2_sheet"], outline2_sheet=s["outline2_sheet"],
         data_sheet=s["data_sheet"], first_data_row=s["first_data_row"],
         first_data_col=s["first_data_col"],
-        chart_anchor=s["chart_anchor"], inputs=inputs, derived=tuple(derived),
+        chart_anchor=s["chart_anchor"], inputs=inputs, derived=derived,
         columns=tuple(PairColumn(**c) for c in data["columns"]), status=data["status"],
         frame=data["frame"], centres=data["centres"], names=names)
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 import io
 import re
 import zipfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import replace
 from typing import Any, BinaryIO
 
@@ -35,6 +35,7 @@ from .errors import GearsheetError
 from .geometry import build
 from .layout import (
     Column,
+    Derived,
     Input,
     Layout,
     SheetPlan,
@@ -100,16 +101,7 @@ def _top_rows(ws: Any, lay: Layout, plan: SheetPlan, params: GearParams,
         "b_in": params.backlash,
         "K": params.kerf,
     }
-    for inp in lay.inputs:
-        col, row = split_addr(inp.cell)
-        put(rel_addr(col - 2, row), inp.label, font=_BOLD)
-        put(rel_addr(col - 1, row), inp.symbol)
-        if inputs is None:
-            put(inp.cell, values[inp.key], fill=_INPUT_FILL, border=_INPUT_BORDER,
-                protection=Protection(locked=False), font=_BOLD)
-        else:  # follows other sheets: not an input here
-            put(inp.cell, inputs[inp.key], font=_BOLD)
-        put(rel_addr(col + 1, row), inp.unit)
+    _put_inputs(put, lay.inputs, values if inputs is None else inputs, typed=inputs is None)
     st = lay.status
     put(st["nmax_label_cell"], "Tooth Columns (Nmax)", font=_BOLD)
     put(st["nmax_cell"], plan.nmax)
@@ -118,13 +110,7 @@ def _top_rows(ws: Any, lay: Layout, plan: SheetPlan, params: GearParams,
     put(st["command_cell"], "More teeth: gearsheet gear --teeth N ... --max-teeth N -o gear.xlsx")
     put(st["label_cell"], "Status", font=_BOLD)
     put(st["cell"], status_formula(lay, plan.nmax), font=_BOLD)
-    for d in lay.derived:
-        if d.section and (d is lay.derived[0] or d.section != _previous_section(lay, d)):
-            put(f"A{d.row - 1}", d.section, font=_TITLE)
-        put(f"A{d.row}", d.label)
-        put(f"B{d.row}", d.symbol)
-        put(d.cell, render_scalar(lay, d.formula), number_format="0.000000000")
-        put(f"D{d.row}", d.note)
+    _put_derived(put, lay.derived, lambda f: render_scalar(lay, f))
     fr = lay.frame
     put(fr["label_cell"], "Chart frame (invisible series, equal axes)")
     for addr, f in zip(fr["x_cells"] + fr["y_cells"], fr["x_formulas"] + fr["y_formulas"],
@@ -140,9 +126,34 @@ def _top_rows(ws: Any, lay: Layout, plan: SheetPlan, params: GearParams,
     return cells
 
 
-def _previous_section(lay: Layout, d: Any) -> str:
-    i = lay.derived.index(d)
-    return lay.derived[i - 1].section if i else ""
+Put = Callable[..., None]
+
+
+def _put_inputs(put: Put, inputs: tuple[Input, ...], values: dict[str, Any], typed: bool) -> None:
+    """Label two columns left of each input, symbol one left, unit one right.  ``typed``: the
+    values are what the user types (styled as inputs, unlocked); else formulas that follow
+    other sheets, locked like any derived cell."""
+    for inp in inputs:
+        col, row = split_addr(inp.cell)
+        put(rel_addr(col - 2, row), inp.label, font=_BOLD)
+        put(rel_addr(col - 1, row), inp.symbol)
+        if typed:
+            put(inp.cell, values[inp.key], fill=_INPUT_FILL, border=_INPUT_BORDER,
+                protection=Protection(locked=False), font=_BOLD)
+        else:
+            put(inp.cell, values[inp.key], font=_BOLD)
+        put(rel_addr(col + 1, row), inp.unit)
+
+
+def _put_derived(put: Put, derived: tuple[Derived, ...], render: Callable[[str], str]) -> None:
+    """Each section's heading on the row above its first cell; label, symbol, formula, note."""
+    for i, d in enumerate(derived):
+        if d.section and (i == 0 or d.section != derived[i - 1].section):
+            put(f"A{d.row - 1}", d.section, font=_TITLE)
+        put(f"A{d.row}", d.label)
+        put(f"B{d.row}", d.symbol)
+        put(d.cell, render(d.formula), number_format="0.000000000")
+        put(f"D{d.row}", d.note)
 
 
 def _data_cells(lay: Layout, plan: SheetPlan) -> Iterator[list[Any]]:
@@ -361,14 +372,8 @@ def _write_pair(wb: Any, plans: dict[str, SheetPlan], p2: GearParams) -> Any:
 
     put("A1", "Pair of Gears: gear 1 is the Gear sheet's gear", font=_TITLE)
     put("A2", "Inputs", font=_TITLE)
-    values = {"N2": int(p2.teeth), "s2": p2.shaft, "theta": 0.0}
-    for inp in pl.inputs:
-        col, row = split_addr(inp.cell)
-        put(rel_addr(col - 2, row), inp.label, font=_BOLD)
-        put(rel_addr(col - 1, row), inp.symbol)
-        put(inp.cell, values[inp.key], fill=_INPUT_FILL, border=_INPUT_BORDER,
-            protection=Protection(locked=False), font=_BOLD)
-        put(rel_addr(col + 1, row), inp.unit)
+    _put_inputs(put, pl.inputs, {"N2": int(p2.teeth), "s2": p2.shaft, "theta": 0.0},
+                typed=True)
     put(pl.status["label_cell"], "Status", font=_BOLD)
     put(pl.status["cell"], pair_status_formula(pl, gear.layout, gear2.nmax), font=_BOLD)
     put("A7", "The chart shows the cut paths: with a kerf K each runs K/2 outside its part, so "
@@ -386,13 +391,7 @@ def _write_pair(wb: Any, plans: dict[str, SheetPlan], p2: GearParams) -> Any:
     }, blank_ok=set())
     put(pl.chart_anchor.rstrip("0123456789") + "1", "=" + abs_addr(pl.cell_of("title")),
         font=Font(bold=True, size=14))
-    for i, d in enumerate(pl.derived):
-        if d.section and (i == 0 or d.section != pl.derived[i - 1].section):
-            put(f"A{d.row - 1}", d.section, font=_TITLE)
-        put(f"A{d.row}", d.label)
-        put(f"B{d.row}", d.symbol)
-        put(d.cell, pair_template(d.formula, plans, pl), number_format="0.000000000")
-        put(f"D{d.row}", d.note)
+    _put_derived(put, pl.derived, lambda f: pair_template(f, plans, pl))
     for block, label in ((pl.frame, "Chart frame (invisible, equal axes)"),
                          (pl.centres, "Line of centres")):
         put(block["label_cell"], label)
