@@ -375,8 +375,6 @@ def _topological(groups: list[Group], deps: list[set[int]]) -> list[int]:
 def _run_group(ev: Evaluated, gi: int, mem: np.ndarray) -> None:
     comp = ev.compiled[gi]
     assert comp is not None
-    group = ev.groups[gi]
-    grid = ev.grids[group.sheet.upper()]
     rows, cols = mem[:, 0], mem[:, 1]
     vectorise = comp.elementwise and all(r is not None and not (r.is_range and not (
         r.abs_r and r.abs_c and r.abs_r2 and r.abs_c2)) for r in comp.refs)
@@ -391,7 +389,6 @@ def _run_group(ev: Evaluated, gi: int, mem: np.ndarray) -> None:
     for lv in range(int(levels.max()) + 1):
         pick = levels == lv
         _run_cells(ev, gi, rows[pick], cols[pick])
-    del grid
 
 
 def _levels(ev: Evaluated, gi: int, mem: np.ndarray) -> np.ndarray | None:
