@@ -28,9 +28,9 @@ import sys
 import tempfile
 import time
 import tracemalloc
-from collections.abc import Callable
 from pathlib import Path
 
+from bench_gear import median_time
 from bench_workbook import (
     SIZES,
     Gear,
@@ -61,15 +61,6 @@ MODEL_LIMIT = 90.0  # seconds for the 30-tooth ExcelModel run (it needs 400+ s: 
 MODEL_SMALL_LIMIT = 120.0  # it takes ~16 s
 MODEL_MEMORY = 8 << 30  # RLIMIT_AS of the ExcelModel process: the machine is shared
 GOALS = {30: (1.5, 400.0), 300: (10.0, 1000.0)}  # seconds, MB
-
-
-def median_time(fn: Callable[[], object], repeat: int = REPEAT) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def eval_argv(path: Path, out: Path, *extra: str) -> list[str]:
@@ -118,7 +109,7 @@ def numpy_alone(g: Gear) -> tuple[float, float]:
         derived_values(gear, layout)
 
     model()
-    seconds = median_time(model)
+    seconds = median_time(model, REPEAT)
     tracemalloc.start()
     model()
     peak = tracemalloc.get_traced_memory()[1]
