@@ -169,11 +169,6 @@ class SheetPlan:
         letter = self.letter(key)
         return f"${letter}${self.r0}:${letter}${self.r0 + n - 1}"
 
-    def teeth_range(self) -> str:
-        a = col_letter(self.first_tooth_col)
-        b = col_letter(self.first_tooth_col + 6 * self.nmax - 1)
-        return f"${a}${self.r0}:${b}${self.r0 + self.layout.rows - 1}"
-
     def template(self, pattern: str, own_col: int | None = None) -> str:
         """The pattern as a str.format template in ``r`` (this row) and ``q`` (previous row)."""
         lay = self.layout
@@ -187,8 +182,6 @@ class SheetPlan:
             if name == "tooth":
                 assert own_col is not None
                 return f"{col_letter(own_col)}${lay.tooth_row}"
-            if name == "teeth":
-                return self.teeth_range()
             if name == "rows":
                 return str(lay.rows)
             if name == "nmax":
