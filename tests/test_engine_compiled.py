@@ -14,7 +14,7 @@ import pytest
 
 from generator.evaluate.compiled import compile_group, formulas_values
 from generator.evaluate.engine import _args, evaluate
-from generator.evaluate.functions import parser
+from generator.evaluate.formula_parser import parser
 from generator.evaluate.reader import read_book
 from generator.params import GearParams
 from generator.workbook.writer import write_workbook

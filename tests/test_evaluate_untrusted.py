@@ -60,9 +60,9 @@ def good(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def in_cell(data: bytes, cell: str, content: bytes) -> bytes:
     """The sheet with cell ``cell``'s element replaced by one holding ``content``."""
+    element = b'<c r="' + cell.encode() + b'">' + content + b"</c>"
     out, n = re.subn(rb'<c r="' + cell.encode() + rb'"[^>]*?(?:/>|>.*?</c>)',
-                     b'<c r="' + cell.encode() + b'">' + content + b"</c>", data, count=1,
-                     flags=re.S)
+                     lambda _: element, data, count=1, flags=re.S)  # taken as is: no \1
     assert n == 1, cell
     return out
 
@@ -261,6 +261,26 @@ def test_a_formula_past_excels_limits_is_refused_before_parsing(
                       lambda d: in_cell(d, "D2", b"<f>" + formula + b"</f>"))
     run = refused(path, out_dir, "Gear!D2", named)
     assert run.peak_kb < REFUSE_PEAK_KB, run
+
+
+@pytest.mark.parametrize("formula", [
+    pytest.param(rb"LET(sqrt(\back),{3:4;1e-2;1},( R[1]C[-1] )", id="let"),
+    pytest.param(rb'1+_xlfn.LAMBDA(x, x+1)(2)&"LET("', id="lambda"),
+])
+def test_lambda_and_let_are_refused_before_parsing(good: Path, tmp_path: Path, out_dir: Path,
+                                                   formula: bytes) -> None:
+    """formulas' pattern for them backtracks exponentially: the first one kept its parser
+    busy for more than 10 minutes."""
+    path = edit_sheet(good, tmp_path / "let.xlsx",
+                      lambda d: in_cell(d, "D2", b"<f>" + formula.replace(b"&", b"&amp;")
+                                        + b"</f>"))
+    refused(path, out_dir, "Gear!D2", "LAMBDA or LET")
+
+
+def test_let_inside_text_is_only_text(good: Path, tmp_path: Path) -> None:
+    path = edit_sheet(good, tmp_path / "text.xlsx",
+                      lambda d: in_cell(d, "D2", b'<f>"LET(x, 1)"&amp;"LAMBDA("</f>'))
+    assert '"LET(x, 1)"&"LAMBDA("' in {g.text for g in read_book(str(path)).groups}
 
 
 def test_formulas_at_excels_limits_are_read(good: Path, tmp_path: Path) -> None:

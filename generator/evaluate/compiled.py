@@ -7,8 +7,9 @@ function, in evaluation order).  From it:
   given: what formulas' compiled function returns, without building the schedula dispatcher
   around the graph (about 2 ms a formula, most of the cost of compiling one).  The engine checks
   each numpy plan against it on sample cells.
-- :meth:`Compiled.function` is formulas' compiled function itself (``builder.compile()``), built
-  the first time a cell needs it: cells with text or errors, groups without a numpy plan.
+- :meth:`Compiled.function` is formulas' compiled function itself (the formula parsed again into
+  formulas' own dispatcher and ``builder.compile()``), built the first time a cell needs it:
+  cells with text or errors, groups without a numpy plan.
 
 tests/test_engine_compiled.py checks that the two agree on every group of real workbooks.
 """
@@ -24,6 +25,7 @@ from ..errors import Refusal
 from ..workbook.addresses import col_letter
 from . import fastpath
 from .book import Group
+from .formula_parser import dispatcher_parser
 from .formula_text import Ref, parse_refs, quote_sheet
 from .functions import is_implemented
 from .limits import MAX_RANGE_CELLS
@@ -65,7 +67,9 @@ class Compiled:
         """formulas' compiled function of the formula, compiled the first time."""
         if self._function is None:
             try:
-                self._function = self.builder.compile()
+                # the evaluator's parse keeps no dispatcher (formula_parser): formulas' own
+                _, builder = dispatcher_parser().ast("=" + self.text)
+                self._function = builder.compile()
             except Exception as exc:
                 raise FormulaError(self.cell, "=" + self.text[:80],
                                    "a formula the formulas package can compile",

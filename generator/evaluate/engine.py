@@ -25,12 +25,13 @@ import numpy as np
 from . import fastpath
 from .book import BOOL, NUMBER, TEXT, Book, Group
 from .compiled import Compiled, FormulaError, cell_name, compile_group, formulas_values
+from .formula_parser import parser as make_parser
 from .formula_text import Ref, parse_refs, shifted_text
-from .functions import parser as make_parser
 from .grid import BLANK_TEXT, Grid, build_grids, classify
 from .limits import MAX_CELL_COMPILES, MAX_FORMULAS_CELLS
 
 Progress = Callable[[int, int], None]
+_UNSET = object()
 _cell_name = cell_name
 
 
@@ -331,7 +332,15 @@ def _call_formulas(ev: Evaluated, comp: Compiled, group: Group, rows: np.ndarray
                            "only formulas' cell-by-cell functions evaluate")
     args = _args(ev, comp, group, rows, cols)
     try:
-        res = comp.function()(*args)
+        # formulas' functions node by node, as its compiled function calls them
+        # (tests/test_engine_compiled.py); anything that raises there is left to that function,
+        # which has its own ways with errors
+        res = formulas_values(comp, args)
+    except Exception:
+        res = _UNSET
+    try:
+        if res is _UNSET:
+            res = comp.function()(*args)
     except FormulaError:
         raise
     except Exception as exc:

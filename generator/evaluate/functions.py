@@ -1,5 +1,5 @@
-"""The ``formulas`` package's Excel function table, loaded by family on demand, and a parser that
-compiles formulas with it.
+"""The ``formulas`` package's Excel function table, loaded by family on demand, and the AST
+builder that gives each function token its implementation from it.
 
 ``formulas`` decides what every Excel function means; gearsheet never reimplements one.  Its
 own table (``formulas.functions.get_functions``) is built by importing every family at once,
@@ -8,9 +8,10 @@ than a third of the evaluator's time budget for a 30-tooth workbook, for functio
 does not use.  This table holds the families the thesis's workbook needs; a name it lacks loads
 the full table, so any function a user types still means exactly what ``formulas`` says.
 
-The table is handed to the parser (:func:`parser`), not installed into ``formulas``: the parser's
-AST builder gives each function token it builds this table's function, so nothing process-wide
-changes and another user of ``formulas`` in the same process sees its usual table.
+The table is handed to the parser (generator.evaluate.formula_parser), not installed into
+``formulas``: the parser's AST builder (:class:`Builder`) gives each function token it builds
+this table's function, so nothing process-wide changes and another user of ``formulas`` in the
+same process sees its usual table.
 """
 
 from __future__ import annotations
@@ -20,7 +21,6 @@ import importlib
 from functools import cache
 from typing import Any
 
-import formulas
 import formulas.functions as ff
 from formulas.builder import AstBuilder
 from formulas.tokens.function import Function
@@ -69,7 +69,7 @@ def is_implemented(name: str) -> bool:
     return table()[name.upper()] is not ff.not_implemented
 
 
-class _Builder(AstBuilder):  # type: ignore[misc]
+class Builder(AstBuilder):  # type: ignore[misc]
     """formulas' AST builder, taking each plain function token's implementation from
     :func:`table` (a token's ``compile`` is what the builder calls to get it)."""
 
@@ -80,11 +80,3 @@ class _Builder(AstBuilder):  # type: ignore[misc]
             token.compile = lambda: table()[name]
         super().append(token)
 
-
-class _Parser(formulas.Parser):  # type: ignore[misc]
-    ast_builder = _Builder
-
-
-def parser() -> Any:
-    """A ``formulas`` parser whose compiled functions come from :func:`table`."""
-    return _Parser()

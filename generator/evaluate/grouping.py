@@ -6,11 +6,17 @@ parsing budget of :mod:`.limits`."""
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 
 from .book import Group
 from .formula_text import REF, STRING, r1c1_key
 from .limits import MAX_DISTINCT_FORMULAS, MAX_FORMULA_CHARS, MAX_FORMULA_TEXT, MAX_NESTING
+
+# formulas' pattern for LAMBDA and LET (formulas.tokens.function._re_lambda, 1.3.4) backtracks
+# exponentially: "=LET(sqrt(\\a),{3:4;1e-2;1},( R[1]C[-1] )" kept its parser busy for more than
+# 10 minutes (found by tests/test_evaluate_formula_parser.py).  gearsheet's workbooks use neither.
+_LAMBDA = re.compile(r"(_xlfn\.)?(lambda|let)\s*\(", re.IGNORECASE)
 
 
 class FormulaLimit(Exception):
@@ -68,6 +74,9 @@ def check_formula(text: str) -> None:
     if text.count("(") > MAX_NESTING and nesting(text) > MAX_NESTING:
         raise FormulaLimit(f"a formula nested {nesting(text)} levels deep, more than Excel's "
                            f"{MAX_NESTING}")
+    if "(" in text and any(_LAMBDA.search(part) for part in STRING.split(text)):
+        raise FormulaLimit("LAMBDA or LET, which the formulas package's parser can take hours "
+                           "to read")
 
 
 class Formulas:
