@@ -20,7 +20,11 @@ $(STAMP): pyproject.toml requirements.lock
 system:
 	@./.ci/install-system-packages
 
+# Bytecode for the checkout's own modules, as pip writes it for an installed package: without it
+# (PYTHONDONTWRITEBYTECODE is set on some machines) every command compiles ~75 modules first,
+# 0.1 s of a 30-tooth eval.  Stale files are simply recompiled by Python.
 setup: $(STAMP) system
+	@$(BIN)/python -m compileall -q generator
 
 # The default gear's cut files, picture and workbook; the workbook's chart as LibreOffice draws
 # it; and the headless evaluator run on the workbook, cutting from its evaluated cells.

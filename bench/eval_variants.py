@@ -14,6 +14,7 @@ revision's evaluator on the same files, and what a command imports.
 
 from __future__ import annotations
 
+import compileall
 import io
 import os
 import re
@@ -65,6 +66,7 @@ def base_tree() -> Path | None:
     where = Path(_KEPT[-1].name)
     with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
         tar.extractall(where, filter="data")
+    compileall.compile_dir(where / "generator", quiet=1)  # as run.py does for this tree
     return where
 
 

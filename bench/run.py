@@ -8,6 +8,7 @@ machine.
 
 from __future__ import annotations
 
+import compileall
 import importlib
 import sys
 import time
@@ -21,6 +22,9 @@ def main(argv: list[str]) -> int:
     sys.path.insert(0, str(HERE))
     sys.path.insert(0, str(HERE.parent))
     chosen = argv or SECTIONS
+    # the bytecode an installed package has (pip writes it), so no command measured here pays
+    # for compiling the checkout's modules (PYTHONDONTWRITEBYTECODE may be set)
+    compileall.compile_dir(HERE.parent / "generator", quiet=1)
     for name in chosen:
         module = importlib.import_module(name)
         start = time.perf_counter()
