@@ -55,6 +55,8 @@ def _is_text(v: Val) -> np.ndarray:
 
 def _num(v: Val) -> tuple[np.ndarray, np.ndarray]:
     """Numbers for arithmetic; text (also "") in arithmetic is #VALUE! in Excel: bad."""
+    if v.text is None:
+        return v.x, v.bad | v.blank
     return v.x, v.bad | v.blank | _is_text(v)
 
 
@@ -209,6 +211,22 @@ class Plan:
     steps: list[tuple[Callable[..., Val], list[str], str]]
     constants: dict[str, Any]
     root: str
+    _constant_vals: dict[str, Val] | None = None
+
+    def constant_vals(self) -> dict[str, Val]:
+        """The constants as values, made once (no kernel changes its inputs)."""
+        if self._constant_vals is None:
+            self._constant_vals = {k: _constant(v) for k, v in self.constants.items()}
+        return self._constant_vals
+
+
+def _constant(v: Any) -> Val:
+    if v == "":
+        return Val(np.zeros(()), np.ones((), bool), np.zeros((), bool))
+    if isinstance(v, str):
+        return Val(np.zeros(()), np.zeros((), bool), np.zeros((), bool),
+                   text=np.array(v, dtype=object))
+    return Val(np.asarray(float(v)), np.zeros((), bool), np.zeros((), bool))
 
 
 def plan(builder: Any) -> Plan | None:
@@ -247,14 +265,7 @@ def plan(builder: Any) -> Plan | None:
 def run(p: Plan, inputs: dict[str, Val], n: int) -> Val | None:
     """Evaluate for n cells; None when a node turns out unsupported for these values."""
     env: dict[str, Val] = dict(inputs)
-    for k, v in p.constants.items():
-        if v == "":
-            env[k] = Val(np.zeros(()), np.ones((), bool), np.zeros((), bool))
-        elif isinstance(v, str):
-            env[k] = Val(np.zeros(()), np.zeros((), bool), np.zeros((), bool),
-                         text=np.array(v, dtype=object))
-        else:
-            env[k] = Val(np.asarray(float(v)), np.zeros((), bool), np.zeros((), bool))
+    env.update(p.constant_vals())
     try:
         for kernel, ins, out in p.steps:
             env[out] = kernel(*(env[i] for i in ins))
