@@ -73,7 +73,9 @@ def test_text_equality_runs_in_numpy_as_excel_compares_text(tmp_path: Path) -> N
     assert [vals.value("S", r, 3) for r in rows] == want_c
     assert [vals.value("S", r, 4) for r in rows] == [0.0, 0.0, 0.0, 1.0, 0, 0, 0, 0]
     assert ev.disagreements == []
-    assert ev.formulas_cells == 0 and ev.fast_cells == 17, (ev.fast_cells, ev.formulas_cells)
+    # columns C and D in numpy; A4's ="" is a formula of one cell, which formulas' own
+    # functions evaluate (no plan is worth running and checking for one cell)
+    assert ev.formulas_cells == 1 and ev.fast_cells == 16, (ev.fast_cells, ev.formulas_cells)
 
 
 def test_text_against_a_number_is_left_to_formulas(tmp_path: Path) -> None:

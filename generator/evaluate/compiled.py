@@ -120,7 +120,8 @@ def compile_group(group: Group, parser: Any, single_cell: bool = False) -> Compi
             raise FormulaError(cell, "=" + text[:80], f"ranges of at most {MAX_RANGE_CELLS} "
                                "cells", reason=f"{str(name)[:40]} spans {area} cells")
     elementwise = names <= ELEMENTWISE
-    plan = fastpath.plan(builder) if elementwise else None
+    # a plan pays only over several cells (engine: one cell goes to formulas' functions)
+    plan = fastpath.plan(builder) if elementwise and len(group.members) > 1 else None
     return Compiled(builder, inputs, mapped, elementwise, text, cell,
                     builder.get_node_id(builder[-1]), plan)
 

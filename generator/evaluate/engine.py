@@ -8,6 +8,10 @@ arrays, and calls the compiled function once for the whole group.  ``formulas`` 
 authority on what every operator and function means; this module only decides which cells to
 feed it and in what order.
 
+A formula of one cell (most of the derived values, checks and messages) is evaluated by
+formulas' own functions directly: a numpy plan pays only over a column, and would be checked
+against those same functions on that one cell.
+
 Order: a group waits for every group whose cells it reads (a topological sort of groups).  A
 group that reads its own earlier cells (the Angle column counts down from the row above) is
 evaluated in wavefronts, each a single call.  Formulas whose meaning would change when fed arrays
@@ -240,7 +244,7 @@ def _run_cells(ev: Evaluated, gi: int, rows: np.ndarray, cols: np.ndarray) -> No
 
 def _call(ev: Evaluated, comp: Compiled, group: Group, rows: np.ndarray, cols: np.ndarray) -> None:
     grid = ev.grids[group.sheet.upper()]
-    if comp.plan is not None:
+    if comp.plan is not None and len(group.members) > 1:
         vals = {name: _gather_val(ev, ref, group, rows, cols)
                 for name, ref in zip(comp.inputs, comp.refs, strict=True) if ref is not None}
         res = fastpath.run(comp.plan, vals, len(rows))

@@ -30,8 +30,8 @@ MAX_DISTINCT_FORMULAS = 2_000  # gearsheet's pair workbook has 230 at any Nmax
 MAX_FORMULA_TEXT = 65_536  # characters of the distinct formulas together (pair workbook: 10,158)
 
 # ---- evaluation
-# Cells that formulas' own functions evaluate one by one (text or errors where the numpy plans
-# need numbers); about 25 us each.  A gearsheet workbook needs 5 to 13.
+# Cells that formulas' own functions evaluate (formulas of one cell; text or errors where the
+# numpy plans need numbers); about 25 us each.  A gearsheet workbook has 150 to 350.
 MAX_FORMULAS_CELLS = 100_000
 # Cells whose formula reads one cell written two ways ($C4 and C4): each is compiled on its own
 # (about 3 ms).  A gearsheet workbook has none.
