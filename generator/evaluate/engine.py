@@ -244,7 +244,7 @@ def _run_cells(ev: Evaluated, gi: int, rows: np.ndarray, cols: np.ndarray) -> No
 
 def _call(ev: Evaluated, comp: Compiled, group: Group, rows: np.ndarray, cols: np.ndarray) -> None:
     grid = ev.grids[group.sheet.upper()]
-    if comp.plan is not None and len(group.members) > 1:
+    if comp.plan is not None:
         vals = {name: _gather_val(ev, ref, group, rows, cols)
                 for name, ref in zip(comp.inputs, comp.refs, strict=True) if ref is not None}
         res = fastpath.run(comp.plan, vals, len(rows))
