@@ -52,7 +52,7 @@ from bench_workbook import (
     median,
     workbook,
 )
-from eval_variants import base_command, base_tree, import_seconds, short_outline
+from eval_variants import REPO, base_command, base_tree, import_seconds, short_outline
 
 from generator.evaluate.assemble import assemble
 from generator.evaluate.compare import compare
@@ -70,6 +70,7 @@ from generator.workbook.writer import write_workbook
 TITLE = "eval: gearsheet eval vs LibreOffice vs formulas' ExcelModel vs numpy alone"
 
 REPEAT = 3
+AB_REPEAT = 5  # runs of each revision for the base / this ratio
 LO_REPEAT = {30: 3, 100: 1, 300: 1}
 MODEL_LIMIT = 90.0  # seconds for the 30-tooth ExcelModel run (it needs 400+ s: NOTES.md)
 MODEL_SMALL_LIMIT = 120.0  # it takes ~16 s
@@ -322,6 +323,21 @@ def _to_verdict(argv: list[str], cwd: Path | None = None, repeat: int = REPEAT) 
                     runs[0].returncode)
 
 
+def _in_turns(a: tuple[list[str], Path], b: tuple[list[str], Path]) -> tuple[Measured, Measured]:
+    """Two commands run in turns (a b a b ...), so that a busy moment of the machine falls on
+    both alike: the median of each."""
+    runs: tuple[list[Measured], list[Measured]] = ([], [])
+    for _ in range(AB_REPEAT):
+        for (argv, cwd), into in zip((a, b), runs, strict=True):
+            into.append(measure(argv, cwd=str(cwd)))
+    out = []
+    for rs in runs:
+        assert all(r.returncode in (0, 3) for r in rs), [r.returncode for r in rs]
+        out.append(Measured(statistics.median(r.seconds for r in rs),
+                            max(r.peak_mb for r in rs), rs[0].returncode))
+    return out[0], out[1]
+
+
 def _read_recalc(path: Path) -> tuple[float, float]:
     """In-process: read_book and evaluate, seconds each (one run, after one warm-up)."""
     read_book(str(path))
@@ -350,11 +366,13 @@ def issue10_variants(books: list[tuple[Gear, Path]], evals: dict[Path, Measured]
     tree = base_tree()
     if tree is not None:
         lines += ["", f"the same files evaluated by revision {os.environ['BENCH_BASE']} (whole "
-                  f"process, median of {REPEAT}; ratio base / this):"]
+                  f"process, python -m generator for both, {AB_REPEAT} runs each taken in "
+                  "turns, medians; ratio base / this):"]
         for g, path in books:
-            base = _to_verdict([*base_command(tree), "eval", str(path), "-o", str(out),
-                                "--quiet"], cwd=tree)
-            m = evals[path]
+            base, m = _in_turns(
+                ([*base_command(tree), "eval", str(path), "-o", str(out), "--quiet"], tree),
+                ([sys.executable, "-m", "generator", "eval", str(path), "-o", str(out),
+                  "--quiet"], REPO))
             lines.append(f"{g.nmax:>4}  {g.label:22} base {base.seconds:6.2f}s "
                          f"{base.peak_mb:5.0f} MB | this {m.seconds:6.2f}s {m.peak_mb:5.0f} MB "
                          f"| {base.seconds / m.seconds:4.2f}x time, "
