@@ -75,8 +75,8 @@ def check_formula(text: str) -> None:
         raise FormulaLimit(f"a formula nested {nesting(text)} levels deep, more than Excel's "
                            f"{MAX_NESTING}")
     if "(" in text and any(_LAMBDA.search(part) for part in STRING.split(text)):
-        raise FormulaLimit("LAMBDA or LET, which the formulas package's parser can take hours "
-                           "to read")
+        raise FormulaLimit("LAMBDA or LET, which the formulas package's parser can take more "
+                           "than 10 minutes to read")
 
 
 class Formulas:
