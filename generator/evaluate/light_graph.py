@@ -5,15 +5,18 @@ building a schedula Dispatcher around it.
 operator and function and a data node per operand to a ``schedula.Dispatcher``.  gearsheet reads
 that graph three ways (the formula's inputs, its nodes in order for formulas' own functions, and
 the numpy plan) and needs the dispatcher itself only to compile a formula, which it does for a
-few cells holding text.  Building the dispatcher was about half of parsing a formula here (its
-node bookkeeping, and schedula's search for an unused node id, which is quadratic in the
-number of calls of one function: a formula with 40 SQRTs tries 800 ids).
+few cells holding text.  Building the dispatcher was about a third of parsing a workbook's
+formulas here (0.38 s of parse became 0.25 s without it): its node bookkeeping, and a search for
+an unused node id that starts from 0 on every call (a formula with 40 SQRTs tries 800 ids; the
+builder still runs that search once per function, while this graph's own search goes on from
+where it last ended).
 
 :class:`LightGraph` takes the calls the builder makes (``add_data``, ``add_function``, the node
 maps it looks into) and records the same nodes, ids, edges and default values schedula would,
-in the same order; tests/test_evaluate_light_graph.py compares the two graphs for every distinct
-formula of real workbooks and for generated formulas.  Only what the builder and gearsheet use
-is here: a formula that needs more (a dispatcher's own evaluation) gets the real one.
+in the same order; tests/test_evaluate_formula_parser.py compares the two graphs for every
+distinct formula of real workbooks and for generated formulas.  Only what the builder and
+gearsheet use is here: a formula that needs more (a dispatcher's own evaluation) gets the real
+one.
 """
 
 from __future__ import annotations
