@@ -36,6 +36,9 @@ class _Function:
             return NotImplemented
         a, b = self.f, other.f
         if isinstance(a, functools.partial) and isinstance(b, functools.partial):
+            if [type(x) for x in a.args] != [type(x) for x in b.args] or \
+                    a.keywords.keys() != b.keywords.keys():
+                return False
             a, b = a.func, b.func
         return a is b or (type(a) is type(b) and isinstance(a, sh.DispatchPipe))
 
@@ -132,9 +135,9 @@ _ATOMS = ["1", "0.5", ".5", "2E+3", "1e-2", "TRUE", "false", "true()", '"a"', '"
           "R1C1", "R[1]C[-1]", "R2C3:R4C5", "myName", "_name.x", "\\back", "T1", "F2",
           "LET1", "L2", "ſin", "Ä1", "名前", "x_1"]
 _OPS = ["+", "-", "*", "/", "^", "&", "=", "<>", "<=", ">=", "<", ">", ":", " ", ",", "%",
-        "@", "  +  ", "- -"]
+        "@", "  +  ", "- -", ":$", ": "]
 _FUNCS = ["SIN", "IF", "sqrt", "INDEX", "MATCH", "ROUND", "PI", "_xlfn.CONCAT", "LAMBDA",
-          "LET", "NOPE", "T", "F", "ISNUMBER", "XLET", "LETTER"]
+          "LET", "NOPE", "T", "F", "ISNUMBER", "LETTER", "OFFSET"]
 
 
 def _expr(rng: random.Random, depth: int) -> str:
@@ -160,10 +163,21 @@ def test_generated_formulas_read_the_same() -> None:
     assert min(seen.values()) > 100, seen
 
 
+@pytest.mark.parametrize("text", [
+    # a span without its start after a closing parenthesis: formulas reads ":A3" as an
+    # operand, not ":" as the range operator (the reader was skipping Range at ":")
+    "=SUM(INDEX(A1:A5,1):A3)", "=(A1):B2", "=INDEX(A1:A5,2):B5", "=SIN(1):A1",
+    "=OFFSET(A1,0,0):$B$5", "=(A1):R[1]C[-1]", "=(A1) :B2", "=A1:B2:C3",
+])
+def test_what_a_review_found_reads_the_same(text: str) -> None:
+    assert same_reading(text) in ("read", "refused")
+
+
 def test_character_soup_reads_the_same() -> None:
     """Texts no grammar would write, for the character sets each token class is skipped on."""
     rng = random.Random(7)
-    alphabet = list("=+-*/^&<>:%@,;(){}\"'#![]$._\\ \t0123456789ERCTFLaxsſÄ名\u00a0\u2003")
+    alphabet = list("=+-*/^&<>:%@,;(){}\"'#![]$._\\ \t0123456789ERCTFLaxsſÄ名\u00a0\u2003"
+                    ":::)))")  # more ) and : than the rest: spans after parentheses
     seen = collections.Counter(
         same_reading("=" + "".join(rng.choice(alphabet) for _ in range(rng.randint(1, 14))))
         for _ in range(3000))

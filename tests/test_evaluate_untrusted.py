@@ -263,9 +263,16 @@ def test_a_formula_past_excels_limits_is_refused_before_parsing(
     assert run.peak_kb < REFUSE_PEAK_KB, run
 
 
+_HANG = rb"LET(sqrt(\back),{3:4;1e-2;1},( R[1]C[-1] )"
+
+
 @pytest.mark.parametrize("formula", [
-    pytest.param(rb"LET(sqrt(\back),{3:4;1e-2;1},( R[1]C[-1] )", id="let"),
+    pytest.param(_HANG, id="let"),
     pytest.param(rb'1+_xlfn.LAMBDA(x, x+1)(2)&"LET("', id="lambda"),
+    # ways past a check that looked at text outside string literals only (found in review):
+    # formulas drops newlines before it parses; a quoted sheet name may hold a '"'
+    pytest.param(_HANG.replace(b"LET", b"LE\nT"), id="newline-inside-the-name"),
+    pytest.param(b"'x\"y'!A1+" + _HANG + b'&"z"', id="quote-in-a-sheet-name"),
 ])
 def test_lambda_and_let_are_refused_before_parsing(good: Path, tmp_path: Path, out_dir: Path,
                                                    formula: bytes) -> None:
@@ -277,10 +284,22 @@ def test_lambda_and_let_are_refused_before_parsing(good: Path, tmp_path: Path, o
     refused(path, out_dir, "Gear!D2", "LAMBDA or LET")
 
 
-def test_let_inside_text_is_only_text(good: Path, tmp_path: Path) -> None:
+def test_let_inside_text_is_refused_too(good: Path, tmp_path: Path, out_dir: Path) -> None:
+    """Text cannot be told from a quoted sheet name holding '"' without parsing; refusing a
+    text that says LET( costs nothing real."""
     path = edit_sheet(good, tmp_path / "text.xlsx",
-                      lambda d: in_cell(d, "D2", b'<f>"LET(x, 1)"&amp;"LAMBDA("</f>'))
-    assert '"LET(x, 1)"&"LAMBDA("' in {g.text for g in read_book(str(path)).groups}
+                      lambda d: in_cell(d, "D2", b'<f>"LET(x, 1)"&amp;"a"</f>'))
+    refused(path, out_dir, "Gear!D2", "LAMBDA or LET")
+
+
+def test_nesting_hidden_behind_a_quote_in_a_sheet_name_is_counted(
+        good: Path, tmp_path: Path, out_dir: Path) -> None:
+    """A split at quotes took "y'!A1+(((..." for text: depth 0, and 4,000 levels went to the
+    parser (which once took 87 s and 4.2 GB on such a formula)."""
+    deep = b"(" * 4_000 + b"1" + b")" * 4_000
+    path = edit_sheet(good, tmp_path / "deep.xlsx", lambda d: in_cell(
+        d, "D2", b"<f>'x\"y'!A1+" + deep + b'&amp;"z"</f>'))
+    refused(path, out_dir, "Gear!D2", "64")
 
 
 def test_formulas_at_excels_limits_are_read(good: Path, tmp_path: Path) -> None:

@@ -39,8 +39,9 @@ _LETTERS = string.ascii_letters
 
 # The first character (after any white space, for the expressions that begin with \s*) each
 # class's expression can start with.  Error may name a sheet first ('Sheet'!#REF!, [1]Sheet!,
-# Sheet!); Range is a cell, a row or column span, R1C1, a sheet-qualified one or a name, and
-# starts at the text's first character.
+# Sheet!); Range is a cell, a row or column span, R1C1, a sheet-qualified one or a name, or a
+# span without its start (":B2", which formulas reads as an operand after a closing
+# parenthesis), and starts at the text's first character.
 _FIRST: dict[type, str] = {
     Error: "#'[_" + _LETTERS,
     String: '"',
@@ -52,7 +53,7 @@ _FIRST: dict[type, str] = {
     Array: "{};",
     Parenthesis: "()",
 }
-_RANGE_FIRST = "$'[_\\0123456789" + _LETTERS
+_RANGE_FIRST = ":$'[_\\0123456789" + _LETTERS
 
 
 def _may_match(f: type, first: str, at: int, c: str) -> bool:

@@ -10,13 +10,14 @@ import re
 from collections.abc import Callable
 
 from .book import Group
-from .formula_text import REF, STRING, r1c1_key
+from .formula_text import REF, r1c1_key
 from .limits import MAX_DISTINCT_FORMULAS, MAX_FORMULA_CHARS, MAX_FORMULA_TEXT, MAX_NESTING
 
 # formulas' pattern for LAMBDA and LET (formulas.tokens.function._re_lambda, 1.3.4) backtracks
-# exponentially: "=LET(sqrt(\\a),{3:4;1e-2;1},( R[1]C[-1] )" kept its parser busy for more than
-# 10 minutes (found by tests/test_evaluate_formula_parser.py).  gearsheet's workbooks use neither.
-_LAMBDA = re.compile(r"(_xlfn\.)?(lambda|let)\s*\(", re.IGNORECASE)
+# exponentially: "=LET(sqrt(\back),{3:4;1e-2;1},( R[1]C[-1] )" kept formulas' parser busy for
+# more than 10 minutes (found by tests/test_evaluate_formula_parser.py).  gearsheet's workbooks
+# use neither.  (_xlfn.LAMBDA holds the name too.)
+_LAMBDA = re.compile(r"(lambda|let)\s*\(", re.IGNORECASE)
 
 
 class FormulaLimit(Exception):
@@ -54,16 +55,19 @@ class Predictor:
             template = "%d".join(p.replace("%", "%%") for p in pieces)
             self.expect = lambda r: template % tuple([r + o for o in offsets])
 
+
 def nesting(text: str) -> int:
-    """The deepest parenthesis nesting outside string literals."""
+    """The deepest parenthesis nesting, string literals included: a quoted sheet name may hold
+    a '"' ('x"y'!A1), so a split at quotes could take real parentheses for text and let a
+    formula nested thousands deep through.  Text's own parentheses ("(C2)") add little."""
     deepest = depth = 0
-    for part in STRING.split(text):
-        for ch in part:
-            if ch == "(":
-                depth += 1
-                deepest = max(deepest, depth)
-            elif ch == ")":
-                depth -= 1
+    for ch in text:
+        if ch == "(":
+            depth += 1
+            if depth > deepest:
+                deepest = depth
+        elif ch == ")":
+            depth -= 1
     return deepest
 
 
@@ -74,7 +78,10 @@ def check_formula(text: str) -> None:
     if text.count("(") > MAX_NESTING and nesting(text) > MAX_NESTING:
         raise FormulaLimit(f"a formula nested {nesting(text)} levels deep, more than Excel's "
                            f"{MAX_NESTING}")
-    if "(" in text and any(_LAMBDA.search(part) for part in STRING.split(text)):
+    # the whole text as formulas' parser sees it (it drops newlines first), string literals
+    # included: a quoted sheet name may hold a '"', so telling text from names here could be
+    # fooled; refusing "LET(" inside a text as well costs nothing real
+    if "(" in text and _LAMBDA.search(text.replace("\n", "")):
         raise FormulaLimit("LAMBDA or LET, which the formulas package's parser can take more "
                            "than 10 minutes to read")
 

@@ -13,8 +13,10 @@ where it last ended).
 
 :class:`LightGraph` takes the calls the builder makes (``add_data``, ``add_function``, the node
 maps it looks into) and records the same nodes, ids, edges and default values schedula would,
-in the same order; tests/test_evaluate_formula_parser.py compares the two graphs for every
-distinct formula of real workbooks and for generated formulas.  Only what the builder and
+in the same order (of a node's attributes, those the builder and gearsheet read: its type,
+inputs, outputs and function, not schedula's bookkeeping).  tests/test_evaluate_formula_parser.py
+compares the two graphs for every distinct formula of real workbooks and for generated
+formulas.  Only what the builder and
 gearsheet use is here: a formula that needs more (a dispatcher's own evaluation) gets the real
 one.
 """
@@ -45,11 +47,11 @@ class _Map:
         elif attr:
             self.nodes[n].update(attr)
 
-    def add_edge(self, u: Any, v: Any, w: Any) -> None:
+    def add_edge(self, u: Any, v: Any) -> None:
+        # schedula's edges carry no attributes unless weights are given (formulas gives none)
         self.add_node(u, {})
         self.add_node(v, {})
-        self.succ[u][v] = self.pred[v][u] = dd = self.succ[u].get(v, {})
-        dd.update({"w": w})
+        self.succ[u][v] = self.pred[v][u] = self.succ[u].get(v, {})
 
     def unused_id(self, guess: str, fmt: str = "{}<%d>") -> str:
         """schedula.utils.utl.get_unused_node_id: the guess, else the first free "guess<n>".
@@ -110,10 +112,10 @@ class LightGraph:
         self.dmap.add_node(fun_id, attr)
         for u in inputs:
             self._data_node(u, fun_id, "in")
-            self.dmap.add_edge(u, fun_id, u)
+            self.dmap.add_edge(u, fun_id)
         for u in outputs:
             self._data_node(u, fun_id, "out")
-            self.dmap.add_edge(fun_id, u, u)
+            self.dmap.add_edge(fun_id, u)
         return fun_id
 
     def _data_node(self, u: Any, fun_id: Any, way: str) -> None:
