@@ -11,15 +11,13 @@ import math
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import openpyxl
 import pytest
 
-from generator.geometry.curves import rotate
 from tests.generated_cases import Case
 from tests.test_evaluate import column_of, parse, refused_check
-from tests.test_generated_cut import TOLERANCE, hpgl_outline
-from tests.test_generated_workbook_lo import ring_of, two_way_rings
+from tests.test_evaluate_hostile import edited_inputs
+from tests.test_generated_workbook_lo import cut_matches_exact_and_cli
 
 CASES = [
     Case("10T 20 undercut", 10, 20),
@@ -52,17 +50,7 @@ def test_eval_passes_and_cuts_what_the_cli_cuts(gearsheet: Any, tmp_path: Path,
     for name in ("Gen X2+L", "Gen X4", "Gen PCX", "Form X2+L", "Junction *", "T1X*",
                  "Outline: Gen Profile X"):
         assert rep.columns[name][2] == "ok", (name, rep.columns.get(name))
-    # both cuts lie within the tolerance of the exact outline (rounding to plotter units
-    # included), so within twice it of each other (their chords end at different vertices)
-    from_eval, from_cli = ring_of(out / "eval.plt"), hpgl_outline(case, tmp_path, capsys)
-    g = case.gear()
-    exact = np.concatenate([rotate(g.outline(2000), n * g.S) for n in range(g.N)])
-    e1, e2 = two_way_rings(from_eval, exact)
-    d1, d2 = two_way_rings(from_eval, from_cli)
-    print(f"{case.name}: eval --hpgl vs exact {e1:.2e} / {e2:.2e} in, vs gear {d1:.2e} / "
-          f"{d2:.2e} in")
-    assert e1 <= TOLERANCE and e2 <= TOLERANCE
-    assert d1 <= 2 * TOLERANCE and d2 <= 2 * TOLERANCE
+    cut_matches_exact_and_cli(case, out / "eval.plt", tmp_path, capsys)
 
 
 @pytest.fixture(scope="module")
@@ -72,20 +60,12 @@ def gen_book(gearsheet: Any, tmp_path_factory: pytest.TempPathFactory) -> Path:
                  "generated")
 
 
-def edited(src: Path, dst: Path, cells: dict[str, Any]) -> Path:
-    wb = openpyxl.load_workbook(src)
-    for ref, value in cells.items():
-        wb["Gear"][ref] = value
-    wb.save(dst)
-    return dst
-
-
 def test_formula_typed_over_in_a_new_column_is_caught(gearsheet: Any, gen_book: Path,
                                                       tmp_path: Path, out_dir: Path) -> None:
     wb = openpyxl.load_workbook(gen_book)
     col = column_of(wb["Gear"], "Gen X2+L")
     where = f"{col}120"
-    path = edited(gen_book, tmp_path / "typed.xlsx", {where: 0.5})
+    path = edited_inputs(gen_book, tmp_path / "typed.xlsx", {where: 0.5})
     rep = refused_check(gearsheet("eval", path, "-o", out_dir / "g.plt"), out_dir)
     assert rep.columns["Gen X2+L"][2] == "FAIL"
     assert rep.formulas[0] == "  formulas: 1 cells differ from the layout:"
@@ -103,7 +83,7 @@ def test_formula_typed_over_in_a_new_column_is_caught(gearsheet: Any, gen_book: 
 def test_bad_new_input_cells_are_refused_naming_the_cell(
         gearsheet: Any, gen_book: Path, tmp_path: Path, out_dir: Path, cells: dict[str, Any],
         names: str, allowed: str) -> None:
-    path = edited(gen_book, tmp_path / "bad.xlsx", cells)
+    path = edited_inputs(gen_book, tmp_path / "bad.xlsx", cells)
     done = gearsheet("eval", path, "-o", out_dir / "g.plt")
     assert done.returncode == 2, done.stdout[-2000:] + done.stderr
     err = done.stderr
@@ -120,7 +100,7 @@ def test_a_pair_workbook_switched_to_the_generated_form_is_refused(
     done = gearsheet("pair", "--teeth", "12", "24", "--diametral-pitch", "4", "-o",
                      tmp_path / "p.xlsx")
     assert done.returncode == 0, done.stderr
-    path = edited(tmp_path / "p.xlsx", tmp_path / "switched.xlsx", {"G4": "generated"})
+    path = edited_inputs(tmp_path / "p.xlsx", tmp_path / "switched.xlsx", {"G4": "generated"})
     done = gearsheet("eval", path, "-o", out_dir / "p.plt")
     assert done.returncode == 2, done.stdout[-2000:] + done.stderr
     assert done.stderr.startswith("gearsheet: error: Gear!G4 (Tooth Form)"), done.stderr

@@ -139,22 +139,29 @@ def test_switching_the_tooth_form_in_libreoffice(calc: Calc, gearsheet: Any, tmp
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr
     assert "result: PASS" in done.stdout
     assert "cached values: none" not in done.stdout
-    # both cuts within the tolerance of the exact outline, so within twice it of each other
-    from_eval = ring_of(out / "eval.plt")
-    from_cli = hpgl_outline(case, tmp_path, capsys)
-    g = case.gear()
-    exact = np.concatenate([rotate(g.outline(2000), n * g.S) for n in range(g.N)])
-    e1, e2 = two_way_rings(from_eval, exact)
-    d1, d2 = two_way_rings(from_eval, from_cli)
-    print(f"eval --hpgl vs exact {e1:.2e} / {e2:.2e} in, vs gear --tooth-form generated "
-          f"{d1:.2e} / {d2:.2e} in")
-    assert e1 <= TOLERANCE and e2 <= TOLERANCE
-    assert d1 <= 2 * TOLERANCE and d2 <= 2 * TOLERANCE
+    from_eval = cut_matches_exact_and_cli(case, out / "eval.plt", tmp_path, capsys)
     sim = simulated(case)
     s1, s2 = two_way(dense_ring(from_eval), sim)
     print(f"eval --hpgl vs simulated cutter: {s1:.2e} / {s2:.2e} in")
     assert s1 <= TOLERANCE + sim_tolerance(case, sim) and s2 <= TOLERANCE + sim_tolerance(
         case, sim)
+
+
+def cut_matches_exact_and_cli(case: Case, plt: Path, tmp_path: Path,
+                              capsys: pytest.CaptureFixture[str]) -> np.ndarray:
+    """The outline eval cut into ``plt``, checked: within the tolerance of the exact outline
+    (rounding to plotter units included), so within twice it of what ``gearsheet gear`` cuts
+    (their chords end at different vertices)."""
+    from_eval, from_cli = ring_of(plt), hpgl_outline(case, tmp_path, capsys)
+    g = case.gear()
+    exact = np.concatenate([rotate(g.outline(2000), n * g.S) for n in range(g.N)])
+    e1, e2 = two_way_rings(from_eval, exact)
+    d1, d2 = two_way_rings(from_eval, from_cli)
+    print(f"{case.name}: eval --hpgl vs exact {e1:.2e} / {e2:.2e} in, vs gear --tooth-form "
+          f"generated {d1:.2e} / {d2:.2e} in")
+    assert e1 <= TOLERANCE and e2 <= TOLERANCE
+    assert d1 <= 2 * TOLERANCE and d2 <= 2 * TOLERANCE
+    return from_eval
 
 
 def ring_of(path: Path) -> np.ndarray:

@@ -366,9 +366,14 @@ def test_dxf_holes_parts_apart_and_on_the_bed(written: Written) -> None:
 
 @pytest.mark.slow
 def test_pictures(written: Written) -> None:
-    png = Image.open(written.dir / "t.png")
+    pictures_written(written.dir)
+
+
+def pictures_written(d: Path) -> None:
+    """t.png, the train in mesh, and t.gif, 24 frames turning it, looping."""
+    png = Image.open(d / "t.png")
     assert png.format == "PNG" and png.width == 900
-    gif = Image.open(written.dir / "t.gif")
+    gif = Image.open(d / "t.gif")
     assert gif.format == "GIF" and gif.n_frames == 24
     assert gif.info.get("loop") == 0
 

@@ -33,12 +33,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shapely
-from PIL import Image
 
 from generator.cli import main
 from tests import readers as rd
 from tests import reference as ref
-from tests.test_train_cli import HOLE_TOL, PLU, _classify, _teeth
+from tests.test_train_cli import HOLE_TOL, PLU, _classify, _teeth, pictures_written
 
 # the issue 9 rule for the free play of a generated pair, inches about the design backlash
 PLAY_BAND = (-0.002, 0.003)
@@ -217,10 +216,7 @@ def test_read_back_gears_turn_c_apart_with_the_design_play(written: Written) -> 
 
 @pytest.mark.slow
 def test_pictures(written: Written) -> None:
-    png = Image.open(written.dir / "t.png")
-    assert png.format == "PNG" and png.width == 900
-    gif = Image.open(written.dir / "t.gif")
-    assert gif.format == "GIF" and gif.n_frames == 24
+    pictures_written(written.dir)
 
 
 def test_a_shifted_trains_workbook_is_refused(capsys: pytest.CaptureFixture[str],
